@@ -133,7 +133,7 @@ MsdmResult run_msdm(const std::vector<Point3>& points, const std::vector<Triangl
   std::vector<Triangle> outward = triangles;
   if (result.reversed_orientation)
     for (Triangle& t : outward) std::swap(t[1], t[2]);
-  const SurfaceMapProblem problem(points, std::move(outward), target, constraints);
+  SurfaceMapProblem problem(points, std::move(outward), target, constraints);
   for (std::size_t v = 0; v < points.size(); ++v)
     if (problem.locked[v] && !(target.distance(points[v]) <= 1e-9 * target.size()))
       throw SurfaceInputError("locked vertex " + std::to_string(v) + " is not on the target (distance " +
@@ -180,7 +180,10 @@ MsdmResult run_msdm(const std::vector<Point3>& points, const std::vector<Triangl
     r.name = "m2";
     r.title = "foldover removal (Eq. 1)";
     const auto t0 = std::chrono::steady_clock::now();
+    if (!constraints.validate_m2) problem.validator = nullptr;
     remove_foldovers(problem, x, options.m2, false, r);
+    problem.validator = constraints.validator;
+    if (!constraints.validate_m2) r.notes.push_back("the caller's validator is not asked in m2 (validate_m2 off)");
     if (finish(r, t0) > 0)
       return stop("m2 left " + std::to_string(result.stages.back().folds.folded()) + " folded faces after " +
                   std::to_string(r.iterations) + " sweeps");

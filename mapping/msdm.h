@@ -70,6 +70,11 @@ struct MsdmConstraints {
   /// already lie on the target.
   std::vector<std::uint8_t> locked;
   MoveValidator validator;  ///< empty: no extra constraint
+  /// Whether m2 (the first foldover removal) asks the validator too. vSDM
+  /// turns it off: a fold-free surface map comes first (m1 is unconstrained
+  /// and m2 must be free to undo its folds), and the tets m2 leaves
+  /// non-positive are the correction stages' (Correction method 2).
+  bool validate_m2 = true;
 };
 
 /// Step m1 (section 2 and the SDM of ref. [10]): competitive learning.

@@ -56,8 +56,26 @@ void place_model(const SurfaceMapProblem& problem, std::vector<Point3>& x) {
     return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
            a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
   };
-  if (det(m.axis) * det(t.axis) < 0.0)
-    for (double& v : t.axis[2]) v = -v;
+  // The rotation nearest the identity among those taking the model's frame
+  // onto the target's: each target axis signed to agree with the model's
+  // (a PCA axis has no sign), and when the handedness differs, the axis that
+  // agrees least flipped back. A target with no preferred directions (equal
+  // extents: a sphere) takes the model's own axes, so the model is not
+  // rotated at all. vSDM relies on this: the surface is mapped from where
+  // it lies among the tets around it (steps v1 and v5).
+  const double emax = std::max({t.half_extent[0], t.half_extent[1], t.half_extent[2]});
+  const double emin = std::min({t.half_extent[0], t.half_extent[1], t.half_extent[2]});
+  if (emax - emin <= 1e-9 * emax) t.axis = m.axis;
+  auto dot = [](const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  for (int k = 0; k < 3; ++k)
+    if (dot(t.axis[k], m.axis[k]) < 0.0)
+      for (double& v : t.axis[k]) v = -v;
+  if (det(m.axis) * det(t.axis) < 0.0) {
+    int worst = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::fabs(dot(t.axis[k], m.axis[k])) < std::fabs(dot(t.axis[worst], m.axis[worst]))) worst = k;
+    for (double& v : t.axis[worst]) v = -v;
+  }
   double scale[3];
   for (int k = 0; k < 3; ++k) scale[k] = m.half_extent[k] > 0.0 ? 0.8 * t.half_extent[k] / m.half_extent[k] : 1.0;
   for (Point3& p : x) {
