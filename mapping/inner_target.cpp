@@ -90,7 +90,11 @@ void shrink(EllipsoidPose& e, double f) {
 
 }  // namespace
 
-PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const EllipsoidPose& outer, double margin) {
+PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const EllipsoidPose& outer, double margin,
+                                    const std::vector<std::uint8_t>& frozen) {
+  if (!frozen.empty() && frozen.size() != inner.size())
+    throw std::invalid_argument("place_inner_targets: frozen needs one entry per inner target");
+  auto is_frozen = [&](std::size_t i) { return !frozen.empty() && frozen[i] != 0; };
   PlacementReport rep;
   rep.scale.assign(inner.size(), 1.0);
   const double step = 0.97;
@@ -98,6 +102,12 @@ PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const Ell
     bool changed = false;
     for (std::size_t i = 0; i < inner.size(); ++i)
       if (max_level_in(inner[i], outer) > 1.0 - margin) {
+        if (is_frozen(i)) {
+          rep.ok = false;
+          rep.notes.push_back("inner target " + std::to_string(i) + " (given) does not lie inside the outer target with clearance " +
+                              std::to_string(margin));
+          return rep;
+        }
         shrink(inner[i], step);
         rep.scale[i] *= step;
         for (int k = 0; k < 3; ++k) inner[i].centre[k] += (1 - step) * (outer.centre[k] - inner[i].centre[k]);
@@ -106,10 +116,17 @@ PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const Ell
     for (std::size_t i = 0; i < inner.size(); ++i)
       for (std::size_t j = i + 1; j < inner.size(); ++j)
         if (min_level_in(inner[i], inner[j]) < 1.0 + margin || min_level_in(inner[j], inner[i]) < 1.0 + margin) {
-          shrink(inner[i], step);
-          shrink(inner[j], step);
-          rep.scale[i] *= step;
-          rep.scale[j] *= step;
+          if (is_frozen(i) && is_frozen(j)) {
+            rep.ok = false;
+            rep.notes.push_back("inner targets " + std::to_string(i) + " and " + std::to_string(j) +
+                                " (both given) overlap or are closer than the clearance " + std::to_string(margin));
+            return rep;
+          }
+          for (const std::size_t k : {i, j})
+            if (!is_frozen(k)) {
+              shrink(inner[k], step);
+              rep.scale[k] *= step;
+            }
           changed = true;
         }
     if (!changed) break;
@@ -121,6 +138,54 @@ PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const Ell
                           " of its fitted size to lie inside the outer target and apart from the others");
   if (!rep.ok) rep.notes.push_back("the inner targets could not be made to fit");
   return rep;
+}
+
+}  // namespace vsdm
+
+namespace vsdm {
+
+EllipsoidPose fit_ellipsoid_to_surface(const std::vector<Point3>& pts, double& deviation) {
+  if (pts.size() < 9) throw std::invalid_argument("fit_ellipsoid_to_surface: needs at least 9 points");
+  // Centred and scaled for conditioning.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Point3& p : pts) mean += Eigen::Vector3d(p[0], p[1], p[2]);
+  mean /= static_cast<double>(pts.size());
+  double scale = 0;
+  for (const Point3& p : pts) scale = std::max(scale, (Eigen::Vector3d(p[0], p[1], p[2]) - mean).norm());
+  if (!(scale > 0)) throw std::invalid_argument("fit_ellipsoid_to_surface: the points coincide");
+  // x^T M x + 2 g^T x = 1: nine unknowns, linear least squares.
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(pts.size()), 9);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3d x = (Eigen::Vector3d(pts[i][0], pts[i][1], pts[i][2]) - mean) / scale;
+    a.row(static_cast<Eigen::Index>(i)) << x(0) * x(0), x(1) * x(1), x(2) * x(2), 2 * x(0) * x(1), 2 * x(0) * x(2),
+        2 * x(1) * x(2), 2 * x(0), 2 * x(1), 2 * x(2);
+  }
+  const Eigen::VectorXd u = a.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(a.rows()));
+  Eigen::Matrix3d m;
+  m << u(0), u(3), u(4), u(3), u(1), u(5), u(4), u(5), u(2);
+  const Eigen::Vector3d g(u(6), u(7), u(8));
+  deviation = INFINITY;
+  EllipsoidPose e;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es0(m);
+  if (es0.info() != Eigen::Success || !(es0.eigenvalues()(0) > 0)) return e;  // not an ellipsoid
+  // (x - c)^T M (x - c) = 1 + c^T M c with c = -M^-1 g.
+  const Eigen::Vector3d c = -m.ldlt().solve(g);
+  const double k = 1.0 + c.dot(m * c);
+  if (!(k > 0)) return e;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m / k);
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i) {  // largest axis first: smallest eigenvalue first
+    r.row(i) = es.eigenvectors().col(i).transpose();
+    e.axes[i] = scale / std::sqrt(es.eigenvalues()(i));
+  }
+  if (r.determinant() < 0) r.row(2) = -r.row(2);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) e.rotation[i][j] = r(i, j);
+  const Eigen::Vector3d centre = mean + scale * c;
+  e.centre = {centre(0), centre(1), centre(2)};
+  deviation = 0;
+  for (const Point3& p : pts) deviation = std::max(deviation, std::fabs(e.level(p) - 1.0));
+  return e;
 }
 
 }  // namespace vsdm

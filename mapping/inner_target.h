@@ -12,6 +12,7 @@
 // certificate checks each mapped IMS against its own and the other targets.
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,14 @@ struct EllipsoidPose {
 /// is right-handed.
 EllipsoidPose fit_ellipsoid_pca(const std::vector<Point3>& points);
 
+/// The ellipsoid through a point set sampled on an ellipsoid's surface (a
+/// target tet mesh's boundary, say): the algebraic least-squares quadric
+/// x^T M x + 2 g^T x = 1 (any centre and pose), axes largest first.
+/// deviation: the largest |level - 1| over the points (infinite when the
+/// best quadric is not an ellipsoid). std::invalid_argument for fewer than
+/// 9 points or coincident ones.
+EllipsoidPose fit_ellipsoid_to_surface(const std::vector<Point3>& points, double& deviation);
+
 struct PlacementReport {
   std::vector<double> scale;        ///< final axis scale per inner target (1: unchanged)
   std::vector<std::string> notes;   ///< what was changed and why
@@ -42,7 +51,11 @@ struct PlacementReport {
 
 /// Shrinks/moves the inner targets so that each lies inside `outer` and
 /// outside every other, with a relative clearance `margin` (checked on a
-/// fixed set of 2000 surface points of each ellipsoid).
-PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const EllipsoidPose& outer, double margin = 0.05);
+/// fixed set of 2000 surface points of each ellipsoid). Frozen targets (one
+/// flag per target, or empty: none) never change: the others give way to
+/// them, and a frozen one that does not fit ends the placement with ok
+/// false and a note saying which.
+PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const EllipsoidPose& outer, double margin = 0.05,
+                                    const std::vector<std::uint8_t>& frozen = {});
 
 }  // namespace vsdm

@@ -59,3 +59,41 @@ TEST_CASE("placement keeps targets inside the outer one and apart", "[inner_targ
   std::vector<vsdm::EllipsoidPose> fine{b};
   CHECK(vsdm::place_inner_targets(fine, outer).scale[0] == 1.0);
 }
+
+TEST_CASE("fit_ellipsoid_to_surface recovers a rotated, offset ellipsoid from surface points", "[inner_target]") {
+  vsdm::EllipsoidPose truth;
+  truth.centre = {3, -2, 5};
+  truth.axes = {4, 2.5, 1};
+  const double c = std::cos(0.7), s = std::sin(0.7);
+  truth.rotation = {{{c, s, 0}, {-s, c, 0}, {0, 0, 1}}};
+  std::vector<vsdm::Point3> pts;
+  for (int i = 0; i < 400; ++i) {  // uneven: denser towards one pole
+    const double z = -1 + 2 * std::pow((i + 0.5) / 400, 1.5), r = std::sqrt(1 - z * z), phi = 2.399963 * i;
+    pts.push_back(truth.surface_point({r * std::cos(phi), r * std::sin(phi), z}));
+  }
+  double dev = 1;
+  const vsdm::EllipsoidPose e = vsdm::fit_ellipsoid_to_surface(pts, dev);
+  CHECK(dev < 1e-9);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(e.centre[k] == Approx(truth.centre[k]).margin(1e-8));
+    CHECK(e.axes[k] == Approx(truth.axes[k]).epsilon(1e-8));
+    // Same axis up to sign.
+    double d = 0;
+    for (int j = 0; j < 3; ++j) d += e.rotation[k][j] * truth.rotation[k][j];
+    CHECK(std::fabs(d) == Approx(1).epsilon(1e-8));
+  }
+  // A cube's surface is not an ellipsoid: a large deviation.
+  std::vector<vsdm::Point3> cube;
+  for (int i = 0; i <= 6; ++i)
+    for (int j = 0; j <= 6; ++j) {
+      const double a = i / 3.0 - 1, b = j / 3.0 - 1;
+      for (const double f : {-1.0, 1.0}) {
+        cube.push_back({f, a, b});
+        cube.push_back({a, f, b});
+        cube.push_back({a, b, f});
+      }
+    }
+  vsdm::fit_ellipsoid_to_surface(cube, dev);
+  CHECK(dev > 0.05);
+  CHECK_THROWS_AS(vsdm::fit_ellipsoid_to_surface(std::vector<vsdm::Point3>(5, vsdm::Point3{1, 2, 3}), dev), std::invalid_argument);
+}
