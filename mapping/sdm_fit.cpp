@@ -157,7 +157,12 @@ void sdm_fit(const SurfaceMapProblem& problem, std::vector<Point3>& x, const Sdm
     // few times at that width, and the total work stays linear.
     const double frac = static_cast<double>(t) / static_cast<double>(total);
     const double sigma = 1.0 / std::sqrt(inv_s0 + frac * (inv_s1 - inv_s0));
-    const double progress = std::log(sigma0 / sigma) / std::log(sigma0 / opt.neighbourhood_end);
+    // How far sigma has come on the log scale; with no room to shrink (a
+    // start no wider than the end: tiny surfaces, or narrow options) the
+    // learning rate follows the control points instead (0/0 otherwise).
+    const double progress = sigma0 > opt.neighbourhood_end
+                                ? std::log(sigma0 / sigma) / std::log(sigma0 / opt.neighbourhood_end)
+                                : frac;
     const double eps = opt.learning_rate_start * std::pow(opt.learning_rate_end / opt.learning_rate_start, progress);
     Point3 p;
     std::int32_t winner;

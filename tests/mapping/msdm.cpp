@@ -239,3 +239,17 @@ TEST_CASE("mSDM: surfaces that are not one closed genus-0 surface are refused", 
   const Icosphere ok = make_icosphere(1);
   CHECK_THROWS_AS(run_msdm(ok.points, ok.triangles, sphere, bad, MsdmOptions{}), SurfaceInputError);
 }
+
+TEST_CASE("mSDM: an m1 neighbourhood that starts no wider than it ends stays finite", "[msdm]") {
+  // sigma0 = max(end, start sqrt(V)) = end made m1's learning-rate schedule
+  // 0/0 (NaN positions, then an out-of-range winner).
+  const Icosphere model = test::bumpy_surface(2, 1);
+  const SphereTarget sphere({0, 0, 0}, 1.0);
+  MsdmOptions o;
+  o.m1.neighbourhood_start = 0.01;
+  const MsdmResult r = run_msdm(model.points, model.triangles, sphere, {}, o);
+  for (const Point3& p : r.points)
+    for (const double x : p) REQUIRE(std::isfinite(x));
+  CHECK(r.fold_free);
+  CHECK(certify_surface_map(r.points, model.triangles, sphere, false).certified());
+}
