@@ -81,11 +81,45 @@ class Preserver {
   double tet_energy(std::size_t i) const {
     return (1 - opt_.mu_v) * psi_ * angle_term(i, m_) + opt_.mu_v * vol_term(i, m_);
   }
-  double ball_energy(std::int32_t v) const {
+  // The part of the 1-ball energy of v that depends on v's position: the
+  // volume terms and the angles of the three faces through v of each tet
+  // (the face opposite v does not change when v moves). Stops summing once
+  // past `bound` (a trial that cannot win). Each tet's corner angles come
+  // from one |cross| and two atan2, the third being pi minus the others.
+  double ball_energy(std::int32_t v, double bound = INFINITY) const {
+    const double wa = (1 - opt_.mu_v) * psi_, wv = opt_.mu_v;
     double e = 0;
-    for (std::int32_t t : topo_.one_ball(v)) e += tet_energy(static_cast<std::size_t>(t));
+    for (const std::int32_t ti : topo_.one_ball(v)) {
+      const Tet& t = m_.tets[ti];
+      const Point3* p[4] = {&m_.points[t[0]], &m_.points[t[1]], &m_.points[t[2]], &m_.points[t[3]]};
+      int k = 0;
+      while (t[k] != v) ++k;
+      const double* orig = &orig_angles_[12 * static_cast<std::size_t>(ti)];
+      double ea = 0;
+      for (int f = 0; f < 4; ++f) {
+        if (f == k) continue;
+        const int* q = kFaceOpposite[f];
+        double a[3];
+        fast_triangle_angles(*p[q[0]], *p[q[1]], *p[q[2]], a);
+        ea += std::fabs(a[0] - orig[3 * f]) + std::fabs(a[1] - orig[3 * f + 1]) + std::fabs(a[2] - orig[3 * f + 2]);
+      }
+      const double vol = signed_volume_approx(*p[0], *p[1], *p[2], *p[3]);
+      e += wa * ea + wv * std::fabs(vol * inv_pvw_ - orig_share_[static_cast<std::size_t>(ti)]);
+      if (e > bound) return e;
+    }
     return e;
   }
+  static void fast_triangle_angles(const Point3& a, const Point3& b, const Point3& c, double out[3]) {
+    const double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double ac[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double bc[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
+    const double cr[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
+    const double s = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);  // the same at every corner
+    out[0] = std::atan2(s, ab[0] * ac[0] + ab[1] * ac[1] + ab[2] * ac[2]);
+    out[1] = std::atan2(s, -(ab[0] * bc[0] + ab[1] * bc[1] + ab[2] * bc[2]));
+    out[2] = std::max(0.0, kPi - out[0] - out[1]);
+  }
+  static constexpr double kPi = 3.14159265358979323846;
   bool ball_positive(std::int32_t v) const {
     for (std::int32_t t : topo_.one_ball(v))
       if (tet_orientation(m_, static_cast<std::size_t>(t)) != Sign::Positive) return false;
@@ -122,7 +156,7 @@ class Preserver {
     for (const auto& d : dirs) {
       const Point3 p{p0[0] + h * d[0], p0[1] + h * d[1], p0[2] + h * d[2]};
       m_.points[v] = p;
-      const double e = ball_energy(v);
+      const double e = ball_energy(v, best);
       if (e < best) {
         if (ball_positive(v)) {
           best = e;
