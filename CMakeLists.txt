@@ -19,6 +19,7 @@ option(VSDM_BUILD_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 # they are in Release (NDEBUG) and never rely on CGAL assertions for results.
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

@@ -8,6 +8,11 @@ add_library(vsdm_mapping
   volume_distortion.cpp         # Table 1: r_angle, r_vol
   preserving_map.cpp            # v4/v8, Eqs. (7)-(10)
   inner_target.cpp              # v5: LT pose (PCA), placement (Eigen)
+  surface_correction.cpp        # v3/v7: Correction method 2 (constrained vertices along their target)
+  surface_distance.cpp          # Table 1: e_d, Eq. (11)
+  map_certificate.cpp           # the certificate of a volume map
+  outside_constrained.cpp       # diagnostic: tets outside a structure with four IMS vertices
+  vsdm_pipeline.cpp             # v1-v8
   # mSDM surface mapping (section 2, steps m1-m4): vsdm map-surface
   sphere_target.cpp
   ellipsoid_target.cpp
@@ -26,4 +31,4 @@ add_library(vsdm_mapping
   principal_axes.cpp            # Eigen
 )
 target_include_directories(vsdm_mapping PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(vsdm_mapping PUBLIC vsdm_kernel PRIVATE CGAL::CGAL Eigen3::Eigen)
+target_link_libraries(vsdm_mapping PUBLIC vsdm_kernel PRIVATE CGAL::CGAL Eigen3::Eigen Threads::Threads)

@@ -53,7 +53,7 @@ target_link_libraries(test_io PRIVATE vsdm_test_main vsdm_io)
 catch_discover_tests(test_io EXTRA_ARGS --warn NoTests)
 
 # The command-line tool, run as a user runs it: exit codes, reports, errors.
-add_executable(test_cli cli/commands.cpp)
+add_executable(test_cli cli/commands.cpp cli/map.cpp)
 target_link_libraries(test_cli PRIVATE vsdm_test_main vsdm_io ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernel)
 target_compile_definitions(test_cli PRIVATE VSDM_EXE="$<TARGET_FILE:vsdm>")
@@ -69,6 +69,10 @@ add_executable(test_mapping
   mapping/volume_distortion.cpp
   mapping/preserving_map.cpp
   mapping/inner_target.cpp
+  mapping/surface_correction.cpp
+  mapping/surface_distance.cpp
+  mapping/map_certificate.cpp
+  mapping/vsdm_pipeline.cpp
   # mSDM (issue 5)
   mapping/targets.cpp
   mapping/surface_predicates.cpp
