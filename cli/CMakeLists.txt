@@ -9,6 +9,9 @@ add_executable(vsdm
   generate_command.cpp
   untangle_command.cpp      # issue 3
   map_surface_command.cpp   # issue 5
+  map_command.cpp           # issue 6: vSDM v1-v8
+  map_output.cpp
+  target_input.cpp
   mesh_image_command.cpp    # issue 4
   phantom_command.cpp       # issue 4
 )

@@ -29,6 +29,7 @@ int run_generate(const Args& args);
 int run_demo(const Args& args);
 int run_untangle(const Args& args);
 int run_map_surface(const Args& args);
+int run_map(const Args& args);
 int run_mesh_image(const Args& args);
 int run_phantom(const Args& args);
 

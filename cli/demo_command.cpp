@@ -1,9 +1,10 @@
-// vsdm demo, the README's main job until the mapping exists: generate a cube
-// mesh with one deliberately inverted tet, write it to a file, and certify
-// the file. The inverted tet is glued onto a boundary face with its apex
-// half a cell *behind* the face, inside the cube: inverted by construction,
-// with a vertex order consistent with its neighbour. The certifier must find
-// exactly that tet and nothing else; the demo fails (exit 1) if it does not.
+// vsdm demo, the README's main job: the mission end to end on built-in
+// input, in a temporary folder. It makes the brain-like phantom (two
+// putamina, labels 12 and 51), writes a target volume (the unit sphere with
+// two automatic ellipsoids), runs vsdm map on it with a JSON report and a
+// .vtu, and prints the stage table, the paper's Table 1 and the
+// certificate of the file written. The demo's exit status is vsdm map's:
+// 0 only when the output certifies.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,16 +13,15 @@
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "io/file_util.h"
-#include "io/mesh_io.h"
-#include "kernel/cube_mesh.h"
-#include "kernel/topology.h"
 
 namespace vsdm::cli {
 
 int run_demo(const Args& args) {
   namespace fs = std::filesystem;
-  const Options o(args, {"keep"}, {});
+  const Options o(args, {"keep", "size", "seed"}, {});
   if (!o.positional().empty()) throw UsageError{"demo takes no positional argument"};
+  const std::string size = std::to_string(o.int_value("size", 5000, 2000, 5000000));
+  const std::string seed = std::to_string(o.int_value("seed", 1, 0, INT64_MAX));
   std::string dir;
   const bool keep = o.value("keep").has_value();
   if (keep) {
@@ -40,52 +40,29 @@ int run_demo(const Args& args) {
     }
     dir = tmpl;
   }
-
-  CubeMeshOptions c;
-  c.n = 6;
-  TetMesh mesh = make_cube_mesh(c);
-  // The boundary triangle nearest the centre of the x = 0 side.
-  const std::vector<Triangle> boundary = MeshTopology::build(mesh).boundary_triangles();
-  std::size_t best = 0;
-  double best_d = 1e300;
-  for (std::size_t i = 0; i < boundary.size(); ++i) {
-    double d = 0;
-    for (int k = 0; k < 3; ++k) {
-      const Point3& p = mesh.points[boundary[i][k]];
-      d += p[0] * p[0] * 1e6 + (p[1] - 0.5) * (p[1] - 0.5) + (p[2] - 0.5) * (p[2] - 0.5);
-    }
-    if (d < best_d) {
-      best_d = d;
-      best = i;
-    }
+  const std::string model = dir + "/phantom.mesh", target = dir + "/target.json", out = dir + "/mapped.mesh";
+  std::printf("vsdm demo: in %s\n  1. vsdm phantom %s --size %s\n", dir.c_str(), model.c_str(), size.c_str());
+  std::fflush(stdout);
+  int code = run_phantom({model, "--size", size, "--quiet"});
+  if (code == kOk) {
+    write_file_atomic(target,
+                      "{\n  \"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+                      "  \"inner\": [{\"label\": 12, \"shape\": \"auto\"}, {\"label\": 51, \"shape\": \"auto\"}]\n}\n");
+    std::printf("  2. the target volume %s: the unit sphere holding two automatic ellipsoids\n"
+                "  3. vsdm map %s --target %s -o %s --report %s/report.json --vtu %s/mapped.vtu --seed %s\n\n",
+                target.c_str(), model.c_str(), target.c_str(), out.c_str(), dir.c_str(), dir.c_str(), seed.c_str());
+    std::fflush(stdout);
+    code = run_map({model, "--target", target, "-o", out, "--report", dir + "/report.json", "--vtu",
+                    dir + "/mapped.vtu", "--seed", seed});
   }
-  const double cell = c.size / c.n;
-  const std::size_t planted = glue_tet(mesh, boundary[best], -0.5 * cell, c.label);
-  const std::string path = dir + "/demo_cube.mesh";
-  write_mesh(path, mesh);
-  std::printf("vsdm demo: a %d^3-cell Kuhn cube, %zu vertices and %zu tets, written to %s.\n"
-              "           Tet %zu is glued onto the x = 0 side with its apex half a cell behind the\n"
-              "           face, inside the cube: inverted by construction.\n\n",
-              c.n, mesh.points.size(), mesh.tets.size(), path.c_str(), planted);
-
-  CheckOptions opt;
-  const CheckOutcome r = check_mesh_file(path, opt);
-  std::fputs(r.text.c_str(), stdout);
-  write_file_atomic(dir + "/demo_report.json", r.json + "\n");
-
-  const bool found_exactly_it = r.valid && r.census_ran && r.census.zero == 0 && r.census.negative == 1 &&
-                                r.census.negative_ids.size() == 1 &&
-                                r.census.negative_ids[0] == static_cast<std::int32_t>(planted);
-  std::printf("\n%s: the certifier %s the planted inverted tet %zu%s\n", found_exactly_it ? "demo passed" : "DEMO FAILED",
-              found_exactly_it ? "found exactly" : "did not find exactly", planted,
-              found_exactly_it ? " and nothing else" : "");
+  std::printf("\n%s (exit %d)\n", code == kOk ? "demo passed: the map is certified" : "DEMO FAILED", code);
   if (keep) {
-    std::printf("kept %s and %s/demo_report.json\n", path.c_str(), dir.c_str());
+    std::printf("kept %s: phantom.mesh, target.json, mapped.mesh, mapped.vtu, report.json\n", dir.c_str());
   } else {
     std::error_code ec;
     fs::remove_all(dir, ec);
   }
-  return found_exactly_it ? kOk : kNotCertified;
+  return code;
 }
 
 }  // namespace vsdm::cli

@@ -33,12 +33,17 @@ const char* kUsageText =
     "  phantom OUT [--size TETS] [--seed S] [--report R.json] [--quiet]\n"
     "      the built-in brain-like phantom with two putamina (labels 1, 12, 51)\n"
     "  demo [--keep DIR]\n"
-    "      generate a mesh with one deliberately inverted tet, write it, certify the file\n"
+    "      the main job on built-in input: phantom -> map -> certified map and Table 1\n"
     "  map-surface MODEL TARGET OUT [--landmarks F] [--report R.json] [--seed S] [--mu-s M]\n"
     "              [--psi-s P] [--no-m4] [--m1-iterations K] [--m2-max-sweeps N] [--m4-sweeps N] [--quiet]\n"
     "      map a closed genus-0 surface (.off .obj .stl, or a tet mesh's boundary) onto a target\n"
     "      (sphere or ellipsoid as .json, or a surface file) without foldovers (mSDM m1-m4);\n"
     "      writes OUT, reads it back and certifies it with exact predicates\n"
+    "  map MODEL --target T.json|TARGET.mesh -o OUT [--report R.json] [--vtu V.vtu] [--seed S]\n"
+    "      [--threads N] [--mu-v X] [--sweeps N] [--fill F] [--inner-margin M] [--quiet]\n"
+    "      vSDM (steps v1-v8): map a labelled tet mesh onto a ball holding ellipsoids, its\n"
+    "      outer surface onto the outer target and each inner structure onto its own;\n"
+    "      writes OUT, reads it back and certifies it (zero inverted tets, exact predicates)\n"
     "  help | --help, version | --version\n"
     "\n"
     "exit status: 0 certified, 1 inverted or degenerate tets, 2 usage, 3 invalid mesh,\n"
@@ -61,6 +66,7 @@ int main(int argc, char** argv) {
     if (cmd == "demo") return run_demo(args);
     if (cmd == "untangle") return run_untangle(args);
     if (cmd == "map-surface") return run_map_surface(args);
+    if (cmd == "map") return run_map(args);
     if (cmd == "mesh-image") return run_mesh_image(args);
     if (cmd == "phantom") return run_phantom(args);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {

@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/target_input.h"
 #include "io/double_format.h"
 #include "io/file_util.h"
 #include "io/json_reader.h"
@@ -23,6 +24,7 @@
 #include "mapping/msdm.h"
 #include "mapping/sphere_target.h"
 #include "mapping/surface_certificate.h"
+#include "mapping/vsdm_pipeline.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {
@@ -98,11 +100,6 @@ ModelInput read_model(const std::string& path) {
   return m;
 }
 
-Point3 json_point(const JsonValue& v, std::string_view what, const std::string& src) {
-  const std::vector<double> x = json_numbers(v, 3, what, src);
-  return {x[0], x[1], x[2]};
-}
-
 // The target: a JSON description or a mesh file. target_files gets every
 // file read, for the report.
 std::unique_ptr<TargetSurface> read_target(const std::string& path,
@@ -127,32 +124,10 @@ std::unique_ptr<TargetSurface> read_target(const std::string& path,
                                            to_string(doc.kind()));
   const std::string& type = json_string(json_member(doc, "type", path), "\"type\"", path);
   try {
-    if (type == "sphere") {
-      json_only_members(doc, {"type", "center", "radius"}, path);
-      const Point3 c = json_point(json_member(doc, "center", path), "\"center\"", path);
-      const double r = json_number(json_member(doc, "radius", path), "\"radius\"", path);
-      if (!(r > 0.0)) throw ParseError(path, json_member(doc, "radius", path).line(), "expected a positive radius, found " + format_double(r));
-      return std::make_unique<SphereTarget>(c, r);
-    }
-    if (type == "ellipsoid") {
-      json_only_members(doc, {"type", "center", "axes", "rotation"}, path);
-      const Point3 c = json_point(json_member(doc, "center", path), "\"center\"", path);
-      const JsonValue& axes_value = json_member(doc, "axes", path);
-      const Point3 axes = json_point(axes_value, "\"axes\"", path);
-      for (const double a : axes)
-        if (!(a > 0.0))
-          throw ParseError(path, axes_value.line(), "expected positive semi-axes, found " + format_double(a));
-      Matrix3 rot{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-      if (const JsonValue* r = doc.find("rotation")) {
-        if (!r->is_array() || r->items().size() != 3)
-          throw ParseError(path, r->line(), "expected \"rotation\" as 3 rows of 3 numbers (row-major)");
-        for (int i = 0; i < 3; ++i) rot[i] = json_point(r->items()[i], "a row of \"rotation\"", path);
-      }
-      try {
-        return std::make_unique<EllipsoidTarget>(c, axes, rot);
-      } catch (const std::invalid_argument& e) {
-        throw ParseError(path, doc.find("rotation") ? doc.find("rotation")->line() : doc.line(), e.what());
-      }
+    if (type == "sphere" || type == "ellipsoid") {
+      const Quadric q = parse_quadric(doc, path);
+      if (q.sphere) return std::make_unique<SphereTarget>(q.pose.centre, q.pose.axes[0]);
+      return std::make_unique<EllipsoidTarget>(make_ellipsoid_target(q.pose));
     }
     if (type == "mesh") {
       json_only_members(doc, {"type", "path", "center"}, path);

@@ -18,6 +18,11 @@ Options::Options(const Args& args, const std::vector<std::string>& value_keys,
   };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if (a == "-o" && has(value_keys, "output")) {  // the one short option: -o FILE
+      if (i + 1 >= args.size()) throw UsageError{"option -o needs a value"};
+      values_.emplace_back("output", args[++i]);
+      continue;
+    }
     if (a.size() < 2 || a.compare(0, 2, "--") != 0 || a == "--") {
       positional_.push_back(a);
       continue;

@@ -1,6 +1,7 @@
 #pragma once
 // A small command-line option reader for the subcommands: positional
-// arguments, "--flag", "--key value" and "--key=value".
+// arguments, "--flag", "--key value" and "--key=value"; "-o FILE" is
+// "--output FILE" for the commands that have --output.
 
 #include <cstdint>
 #include <optional>

@@ -47,13 +47,12 @@ void write(const std::string& path, const std::string& text) { std::ofstream(pat
 
 }  // namespace
 
-TEST_CASE("vsdm demo finds exactly the planted tet", "[cli]") {
+TEST_CASE("vsdm demo maps the phantom and certifies the map", "[cli]") {
   const Run r = run("demo");
   CHECK(r.status == 0);
   CHECK(r.output.find("demo passed") != std::string::npos);
-  CHECK(r.output.find("NOT CERTIFIED: 1 inverted and 0 degenerate tets") != std::string::npos);
-  CHECK(r.output.find("negative: 1296") != std::string::npos);  // the glued tet, the last one
-  CHECK(r.output.find("mappable to a ball") != std::string::npos);
+  CHECK(r.output.find("Table 1") != std::string::npos);
+  CHECK(r.output.find("verdict    CERTIFIED: all 4858 tets") != std::string::npos);
 }
 
 TEST_CASE("check certifies a clean mesh and writes the JSON report", "[cli]") {

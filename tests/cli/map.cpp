@@ -1,0 +1,197 @@
+// vsdm map end to end, run as a user runs it: phantoms with one and two
+// inner structures onto the unit sphere, checked against independent
+// evidence (the GMP rational orientation of every tet of the file, the
+// distances of its vertices to the targets) and against recorded baselines;
+// determinism; bad input with clear errors and distinct exit codes.
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "tests/run_vsdm.h"
+#include "tests/temp_dir.h"
+
+#include "exact_oracle.h"
+#include "io/file_util.h"
+#include "io/mesh_io.h"
+#include "kernel/cube_mesh.h"
+#include "kernel/topology.h"
+
+namespace fs = std::filesystem;
+
+using vsdm::test::Run;
+using vsdm::test::TempDir;
+using vsdm::test::run;
+
+namespace {
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// Every number of "key": [...] or "key": x occurrences, in order.
+std::vector<double> json_numbers_of(const std::string& json, const std::string& key) {
+  std::vector<double> out;
+  const std::regex re("\"" + key + "\"\\s*:\\s*(-?[0-9.eE+-]+)");
+  for (auto it = std::sregex_iterator(json.begin(), json.end(), re); it != std::sregex_iterator(); ++it)
+    out.push_back(std::stod((*it)[1]));
+  return out;
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  const std::vector<double> v = json_numbers_of(json, key);
+  REQUIRE(!v.empty());
+  return v.front();
+}
+
+// The r_angle / r_vol after v8 in a report (the second occurrence: the
+// first is before v8).
+double after_v8(const std::string& json, const std::string& key) {
+  const std::vector<double> v = json_numbers_of(json, key);
+  REQUIRE(v.size() >= 2);
+  return v[1];
+}
+
+const char* kTwoAuto =
+    "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+    " \"inner\": [{\"label\": 12, \"shape\": \"auto\"}, {\"label\": 51, \"shape\": \"auto\"}]}\n";
+
+// The independent checks of a certified map: the same tets and labels as
+// the model, every tet positive by GMP rationals, every boundary vertex on
+// the unit sphere.
+void check_map_file(const std::string& model_path, const std::string& out_path) {
+  const vsdm::TetMesh model = vsdm::read_mesh(model_path);
+  const vsdm::TetMesh out = vsdm::read_mesh(out_path);
+  REQUIRE(out.points.size() == model.points.size());
+  CHECK(out.tets == model.tets);
+  CHECK(out.labels == model.labels);
+  std::size_t not_positive = 0;
+  for (const auto& t : out.tets)
+    not_positive += vsdm::test::rational_orientation(out.points[t[0]], out.points[t[1]], out.points[t[2]],
+                                                      out.points[t[3]]) != vsdm::Sign::Positive;
+  CHECK(not_positive == 0);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(out);
+  double worst = 0;
+  for (std::size_t v = 0; v < out.points.size(); ++v)
+    if (topo.on_boundary(static_cast<std::int32_t>(v))) {
+      const vsdm::Point3& p = out.points[v];
+      worst = std::max(worst, std::fabs(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 1.0));
+    }
+  CHECK(worst <= 1e-12);
+}
+
+}  // namespace
+
+TEST_CASE("vsdm map certifies the default phantom with two automatic inner targets", "[cli][map]") {
+  TempDir d;
+  REQUIRE(run("phantom " + (d / "p.mesh") + " --quiet").status == 0);
+  write(d / "t.json", kTwoAuto);
+  const Run r = run("map " + (d / "p.mesh") + " --target " + (d / "t.json") + " -o " + (d / "m.mesh") + " --report " +
+                    (d / "r.json") + " --vtu " + (d / "m.vtu"));
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK(r.output.find("Table 1") != std::string::npos);
+  CHECK(r.output.find("verdict    CERTIFIED") != std::string::npos);
+  check_map_file(d / "p.mesh", d / "m.mesh");
+  CHECK(run("check " + (d / "m.mesh") + " --quiet").status == 0);
+  const std::string rep = vsdm::read_file(d / "r.json");
+  CHECK(json_number(rep, "it_after_v8") == 0);
+  // Baselines recorded on this phantom (seed 1, 12 sweeps): r_angle 84.2 %,
+  // r_vol 81.1 % after v8, e_d 0.22 and 0.25 mm. The paper: 78.1 % and 75.7 %.
+  const double ra = after_v8(rep, "r_angle_percent"), rv = after_v8(rep, "r_vol_percent");
+  CHECK(ra >= 78.1);
+  CHECK(rv >= 75.7);
+  CHECK(ra == Approx(84.2).margin(3.0));
+  CHECK(rv == Approx(81.1).margin(3.0));
+  const std::vector<double> ed = json_numbers_of(rep, "e_d");
+  REQUIRE(ed.size() == 2);
+  for (const double e : ed) {
+    CHECK(e > 0);
+    CHECK(e < 1.0);  // mm; the phantom's cells are about 13 mm
+  }
+  // The .vtu carries the per-tet fields.
+  const std::string vtu = vsdm::read_file(d / "m.vtu");
+  for (const char* f : {"e_angle", "e_vol", "label", "class"}) CHECK(vtu.find(std::string("Name=\"") + f + "\"") != std::string::npos);
+
+  // The same map, read as a labelled target tet mesh: its boundary is the
+  // unit sphere and its putamen regions the two ellipsoids.
+  const Run t = run("map " + (d / "p.mesh") + " --target " + (d / "m.mesh") + " -o " + (d / "m2.mesh") + " --quiet");
+  INFO(t.output);
+  CHECK(t.status == 0);
+  check_map_file(d / "p.mesh", d / "m2.mesh");
+}
+
+TEST_CASE("vsdm map with one inner structure, deterministic per seed and thread count", "[cli][map]") {
+  TempDir d;
+  REQUIRE(run("phantom " + (d / "p.mesh") + " --seed 3 --quiet").status == 0);
+  write(d / "t.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+                      " \"inner\": [{\"label\": 51, \"shape\": \"auto\"}]}\n");
+  const std::string base = "map " + (d / "p.mesh") + " --target " + (d / "t.json") + " --quiet --seed 7 -o ";
+  const Run a = run(base + (d / "a.mesh"));
+  CHECK(a.status == 0);
+  check_map_file(d / "p.mesh", d / "a.mesh");
+  const Run b = run(base + (d / "b.mesh") + " --threads 2");
+  CHECK(b.status == 0);
+  CHECK(vsdm::read_file(d / "a.mesh") == vsdm::read_file(d / "b.mesh"));
+}
+
+TEST_CASE("vsdm map refuses bad input with clear errors", "[cli][map]") {
+  TempDir d;
+  REQUIRE(run("phantom " + (d / "p.mesh") + " --quiet").status == 0);
+  const std::string p = d / "p.mesh";
+  // A label that does not exist: exit 3, naming it and the labels present.
+  write(d / "t99.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+                        " \"inner\": [{\"label\": 99, \"shape\": \"auto\"}]}\n");
+  Run r = run("map " + p + " --target " + (d / "t99.json") + " -o " + (d / "o.mesh"));
+  CHECK(r.status == 3);
+  CHECK(r.output.find("label 99") != std::string::npos);
+  CHECK(r.output.find("labels present: 1, 12, 51") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "o.mesh"));
+  // Given inner ellipsoids that overlap: exit 3.
+  write(d / "over.json",
+        "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n \"inner\": [\n"
+        "  {\"label\": 12, \"shape\": {\"type\": \"ellipsoid\", \"center\": [-0.1, 0, 0], \"axes\": [0.3, 0.2, 0.2]}},\n"
+        "  {\"label\": 51, \"shape\": {\"type\": \"ellipsoid\", \"center\": [0.1, 0, 0], \"axes\": [0.3, 0.2, 0.2]}}]}\n");
+  r = run("map " + p + " --target " + (d / "over.json") + " -o " + (d / "o.mesh"));
+  CHECK(r.status == 3);
+  CHECK(r.output.find("do not fit") != std::string::npos);
+  // A target file that is not a target: exit 4 with file:line.
+  write(d / "bad.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+                        " \"inner\": [{\"label\": 12, \"shape\": \"round\"}]}\n");
+  r = run("map " + p + " --target " + (d / "bad.json") + " -o " + (d / "o.mesh"));
+  CHECK(r.status == 4);
+  CHECK(r.output.find("bad.json:2") != std::string::npos);
+  write(d / "neg.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": -1}}\n");
+  r = run("map " + p + " --target " + (d / "neg.json") + " -o " + (d / "o.mesh"));
+  CHECK(r.status == 4);
+  CHECK(r.output.find("positive radius") != std::string::npos);
+  // Usage: no target, output over the input.
+  CHECK(run("map " + p + " -o " + (d / "o.mesh")).status == 2);
+  CHECK(run("map " + p + " --target " + (d / "t99.json") + " -o " + p).status == 2);
+  CHECK_FALSE(fs::exists(d / "o.mesh"));
+
+  // An IMS touching the outer surface, and a torus: exit 3.
+  vsdm::CubeMeshOptions c;
+  c.n = 6;
+  vsdm::TetMesh touching = vsdm::make_cube_mesh(c);
+  for (std::size_t t = 0; t < touching.tets.size(); ++t) {
+    double x = 0;
+    for (const auto v : touching.tets[t]) x += touching.points[v][0] / 4;
+    if (x < 0.34) touching.labels[t] = 12;
+  }
+  vsdm::write_mesh(d / "touch.mesh", touching);
+  write(d / "t12.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+                        " \"inner\": [{\"label\": 12, \"shape\": \"auto\"}]}\n");
+  r = run("map " + (d / "touch.mesh") + " --target " + (d / "t12.json") + " -o " + (d / "o.mesh"));
+  CHECK(r.status == 3);
+  CHECK(r.output.find("outer") != std::string::npos);
+  c.keep_cell = [](int i, int j, int) { return !(i >= 2 && i <= 3 && j >= 2 && j <= 3); };
+  vsdm::write_mesh(d / "torus.mesh", vsdm::make_cube_mesh(c));
+  write(d / "ball.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1}}\n");
+  r = run("map " + (d / "torus.mesh") + " --target " + (d / "ball.json") + " -o " + (d / "o.mesh"));
+  CHECK(r.status == 3);
+  CHECK(r.output.find("genus") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "o.mesh"));
+}
