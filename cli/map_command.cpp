@@ -27,18 +27,6 @@
 namespace vsdm::cli {
 namespace {
 
-std::string digest_of(const ReadInfo& info) {
-  std::string all;
-  for (const ReadInfo::File& f : info.files) all += (all.empty() ? "" : " ") + f.sha256;
-  return all;
-}
-
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-
 // Progress on stderr: a line that updates in place on a terminal, plain
 // lines (one per step and per stage message) otherwise.
 class StageProgress {

@@ -10,12 +10,6 @@
 namespace vsdm::cli {
 namespace {
 
-std::string fmt(const char* f, double x) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-
 std::string labels_text(const std::vector<std::int32_t>& labels) {
   std::string s;
   for (const std::int32_t l : labels) s += (s.empty() ? "" : ",") + std::to_string(l);

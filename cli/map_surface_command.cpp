@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/report.h"
 #include "cli/target_input.h"
 #include "io/double_format.h"
 #include "io/file_util.h"
@@ -238,12 +239,6 @@ bool holds_surface(const SurfaceMesh& w, const SurfaceMesh& b, bool& identity) {
     identity = identity && map[v] == static_cast<std::int32_t>(v);
   }
   return true;
-}
-
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
 }
 
 std::string stage_line(const StageReport& r) {

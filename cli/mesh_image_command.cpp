@@ -50,12 +50,6 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-
 bool same_mesh(const TetMesh& a, const TetMesh& b) {
   return a.points == b.points && a.tets == b.tets && a.labels == b.labels;
 }

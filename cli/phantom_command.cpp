@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/model_output.h"
 #include "cli/options.h"
+#include "cli/report.h"
 #include "io/file_util.h"
 #include "io/json_writer.h"
 #include "io/mesh_io.h"
@@ -14,16 +15,6 @@
 #include "vsdm_version.h"
 
 namespace vsdm::cli {
-namespace {
-
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-
-}  // namespace
-
 int run_phantom(const Args& args) {
   const Options o(args, {"size", "seed", "cell-size", "report", "max-ids"}, {"quiet"});
   if (o.positional().size() != 1) throw UsageError{"phantom takes an output mesh file"};

@@ -197,4 +197,16 @@ std::string validation_text(const MeshValidation& v) {
   return out;
 }
 
+std::string digest_of(const ReadInfo& info) {
+  std::string all;
+  for (const ReadInfo::File& f : info.files) all += (all.empty() ? "" : " ") + f.sha256;
+  return all;
+}
+
+std::string fmt(const char* format, double x) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+
 }  // namespace vsdm::cli

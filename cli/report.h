@@ -4,6 +4,7 @@
 #include <string>
 
 #include "io/json_writer.h"
+#include "io/mesh_io.h"
 #include "kernel/census.h"
 #include "kernel/validation.h"
 
@@ -16,6 +17,11 @@ void write_census_json(JsonWriter& j, const Census& c, std::size_t max_ids);
 /// The "validation" object (valid, issues) and the "topology" object.
 void write_validation_json(JsonWriter& j, const MeshValidation& v);
 void write_topology_json(JsonWriter& j, const MeshValidation& v);
+
+/// The SHA-256 of every file read, space-separated (two for a TetGen pair).
+std::string digest_of(const ReadInfo& info);
+/// printf of one double ("%.1f s"), for report lines.
+std::string fmt(const char* format, double x);
 
 /// Human summary lines (each starting with two spaces), for the terminal.
 std::string census_text(const Census& c, std::size_t max_ids);

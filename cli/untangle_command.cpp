@@ -22,13 +22,6 @@
 namespace vsdm::cli {
 namespace {
 
-// The SHA-256 of the files read, space-separated (two for a TetGen pair).
-std::string digest_of(const ReadInfo& info) {
-  std::string all;
-  for (const ReadInfo::File& f : info.files) all += (all.empty() ? "" : " ") + f.sha256;
-  return all;
-}
-
 // --fix boundary | interfaces | labels:L1,L2 | none (repeatable, united).
 std::vector<std::uint8_t> fixed_set(const TetMesh& mesh, const MeshTopology& topo,
                                     const std::vector<std::string>& specs, std::string& description) {
