@@ -165,6 +165,10 @@ VolumeTargetSpec read_volume_target(const std::string& path, std::vector<std::pa
   }
   const std::string text = read_file(path);
   files.emplace_back(path, sha256_hex(text));
+  return parse_volume_target(text, path);
+}
+
+VolumeTargetSpec parse_volume_target(std::string_view text, const std::string& path) {
   const JsonValue doc = parse_json(text, path);
   if (!doc.is_object())
     throw ParseError(path, doc.line(), std::string("expected an object {\"outer\": ..., \"inner\": [...]}, found ") +

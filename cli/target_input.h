@@ -15,6 +15,7 @@
 // fitted by a sphere or an ellipsoid and refused when it is not one.
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -42,6 +43,12 @@ VolumeTargetSpec read_volume_target(const std::string& path, std::vector<std::pa
 
 /// Three numbers [x, y, z] (ParseError naming `what` otherwise).
 Point3 json_point(const JsonValue& v, std::string_view what, const std::string& source);
+
+/// The JSON form of a target volume, from its text (read_volume_target's
+/// parser; fuzzed by fuzz/fuzz_target_volume.cpp). ParseError for anything
+/// but a well-formed target: positive finite axes, an orthonormal rotation
+/// with determinant +1, labels in one inner target at most.
+VolumeTargetSpec parse_volume_target(std::string_view text, const std::string& source);
 
 /// A one-line description of a quadric.
 std::string describe(const Quadric& q);

@@ -54,3 +54,6 @@ vsdm_add_fuzzer(fuzz_json vsdm_io)
 # The surface predicates (ray crossings, radial-bijection certificate) against GMP rationals.
 vsdm_add_fuzzer(fuzz_surface_predicates vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_include_directories(fuzz_surface_predicates PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
+# The target-volume description of vsdm map (cli/target_input.cpp).
+vsdm_add_fuzzer(fuzz_target_volume vsdm_mapping vsdm_io)
+target_sources(fuzz_target_volume PRIVATE ${PROJECT_SOURCE_DIR}/cli/target_input.cpp)

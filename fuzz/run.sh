@@ -48,9 +48,12 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 elif ! grep -q '^VSDM_BUILD_FUZZ:BOOL=ON$' "$build/CMakeCache.txt"; then
   echo "fuzz/run.sh: $build is not a fuzz build (VSDM_BUILD_FUZZ is not ON); set FUZZ_BUILD" >&2
   exit 2
+else
+  # An existing build learns of harnesses added since it was configured.
+  cmake "$build" > /dev/null || { echo "fuzz/run.sh: reconfiguring $build failed" >&2; exit 2; }
 fi
 echo "== building ${harnesses[*]}"
-cmake --build "$build" --target "${harnesses[@]}" -j1 ||
+cmake --build "$build" --target "${harnesses[@]}" -j2 ||
   { echo "fuzz/run.sh: building the harnesses failed" >&2; exit 2; }
 
 # Sanitizer reports with stacks; a user's own settings win.
