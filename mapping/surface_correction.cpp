@@ -68,6 +68,9 @@ Point3 crossing(const Level& level, Point3 in, Point3 out) {
 // What a move of a constrained vertex must achieve.
 enum class Goal {
   Repair,  // fewer non-positive tets in its ball (step v7)
+  Descend, // no repair anywhere: no new non-positive tet, the ball's
+           // non-positive tets less negative (binary64 sum of their
+           // volumes), a step along the surface towards a later repair
   Widen,   // a link vertex of a vertex that cannot be repaired: its ball
            // no worse by exact count and a larger smallest volume, to make
            // room (like method 1's moves of the link vertices)
@@ -80,6 +83,7 @@ struct Trial {
   std::size_t folded = 0;  // non-positive surface triangles around v
   double min_volume = 0;   // binary64 tie-breaker
   bool least_violating = false;
+  double negative_volume = 0;  // sum of -volume over the ball's non-positive tets (binary64)
 };
 
 // The state of one run: the mesh, the per-vertex surface triangles, and the
@@ -116,6 +120,7 @@ class SurfaceCorrector {
   }
 
   std::size_t shared() const { return shared_; }
+  std::size_t descents() const { return descents_; }
 
   bool fixed(std::int32_t v) const { return !opt_.fixed.empty() && opt_.fixed[v] != 0; }
   bool constrained(std::int32_t v) const { return opt_.surface_of[v] >= 0 && !fixed(v); }
@@ -163,14 +168,18 @@ class SurfaceCorrector {
         const Point3 old = mesh_.points[w];
         if (relocate(w, Goal::Widen, rep)) undo.emplace_back(w, old);
       }
-      if (undo.empty()) continue;
-      if (relocate(v, Goal::Repair, rep)) {
-        moves += 1 + undo.size();
-        rep.surface_moves += undo.size();
-        rep.neighbour_moves += undo.size();
-        continue;
+      if (!undo.empty()) {
+        if (relocate(v, Goal::Repair, rep)) {
+          moves += 1 + undo.size();
+          rep.surface_moves += undo.size();
+          rep.neighbour_moves += undo.size();
+          continue;
+        }
+        for (auto it = undo.rbegin(); it != undo.rend(); ++it) place(it->first, it->second);
       }
-      for (auto it = undo.rbegin(); it != undo.rend(); ++it) place(it->first, it->second);
+      // Nothing repairs v now: a step along the surface that makes its bad
+      // tets less negative, for a later round.
+      if (opt_.descend && descend(v, rep)) ++descents_;
     }
     return moves;
   }
@@ -249,6 +258,70 @@ class SurfaceCorrector {
     return m;
   }
 
+  double negative_volume(std::int32_t v) const {
+    double n = 0;
+    for (std::int32_t t : topo_.one_ball(v))
+      if (bad_[t]) {
+        const Tet& k = mesh_.tets[t];
+        n += std::max(0.0, -signed_volume_approx(mesh_.points[k[0]], mesh_.points[k[1]], mesh_.points[k[2]],
+                                                 mesh_.points[k[3]]));
+      }
+    return n;
+  }
+
+  // Goal::Descend: steps along the surface around v (tangent directions at
+  // a few lengths, projected back onto the target), the least negative
+  // ball that passes the exact rules.
+  bool descend(std::int32_t v, SurfaceCorrectionReport& rep) {
+    const TargetSurface& target = *surfaces_[opt_.surface_of[v]].target;
+    Before before;
+    before.bad = ball_bad(v);
+    before.min_volume = min_volume(v);
+    before.negative_volume = negative_volume(v);
+    if (before.bad == 0 || !(before.negative_volume > 0)) return false;
+    for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r) before.positive.push_back(triangle_positive(r));
+    const Point3 p0 = mesh_.points[v];
+    double edge = 0;
+    std::size_t n = 0;
+    for (const std::int32_t w : link_vertices(v)) {
+      const Point3& q = mesh_.points[w];
+      edge += std::sqrt((q[0] - p0[0]) * (q[0] - p0[0]) + (q[1] - p0[1]) * (q[1] - p0[1]) + (q[2] - p0[2]) * (q[2] - p0[2]));
+      ++n;
+    }
+    if (n == 0) return false;
+    edge /= static_cast<double>(n);
+    const Point3 nrm = target.normal(p0);
+    // A tangent basis (t1, t2) at p0.
+    const Point3 a = std::fabs(nrm[0]) < 0.9 ? Point3{1, 0, 0} : Point3{0, 1, 0};
+    Point3 t1{nrm[1] * a[2] - nrm[2] * a[1], nrm[2] * a[0] - nrm[0] * a[2], nrm[0] * a[1] - nrm[1] * a[0]};
+    const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+    for (double& x : t1) x /= l1;
+    const Point3 t2{nrm[1] * t1[2] - nrm[2] * t1[1], nrm[2] * t1[0] - nrm[0] * t1[2], nrm[0] * t1[1] - nrm[1] * t1[0]};
+    Trial best, trial;
+    bool found = false;
+    for (const double h : {0.3, 0.1, 0.03, 0.01}) {
+      for (int k = 0; k < 8; ++k) {
+        const double ang = k * 0.7853981633974483;
+        const double c = std::cos(ang) * h * edge, s = std::sin(ang) * h * edge;
+        const Point3 p = target.project({p0[0] + c * t1[0] + s * t2[0], p0[1] + c * t1[1] + s * t2[1],
+                                         p0[2] + c * t1[2] + s * t2[2]});
+        if (!evaluate(v, p, Goal::Descend, false, before, rep, trial)) continue;
+        if (found && !(trial.negative_volume < best.negative_volume)) continue;
+        if (opt_.validator && !opt_.validator(v, trial.p, mesh_.points)) {
+          ++rep.refused_validator;
+          continue;
+        }
+        best = trial;
+        found = true;
+      }
+      if (found) break;  // the longest step that helps
+    }
+    if (!found) return false;
+    place(v, best.p);
+    ++rep.descent_moves;
+    return true;
+  }
+
   bool triangle_positive(std::size_t r) const {
     const auto [s, i] = tri_refs_[r];
     const Triangle& f = surfaces_[s].triangles[i];
@@ -259,6 +332,7 @@ class SurfaceCorrector {
   struct Before {
     std::size_t bad = 0;
     double min_volume = 0;
+    double negative_volume = 0;
     std::vector<std::uint8_t> positive;  // per surface triangle around v
   };
 
@@ -274,18 +348,21 @@ class SurfaceCorrector {
     }
     const Point3 old = mesh_.points[v];
     mesh_.points[v] = p;
-    out = Trial{p, 0, 0, INFINITY, least_violating};
+    out = Trial{p, 0, 0, INFINITY, least_violating, 0.0};
     bool new_bad = false;
     for (std::int32_t t : topo_.one_ball(v)) {
       const bool nb = tet_orientation(mesh_, static_cast<std::size_t>(t)) != Sign::Positive;
       out.bad += nb;
       new_bad |= nb && !bad_[t];
       const Tet& k = mesh_.tets[t];
-      out.min_volume = std::min(out.min_volume, signed_volume_approx(mesh_.points[k[0]], mesh_.points[k[1]],
-                                                                     mesh_.points[k[2]], mesh_.points[k[3]]));
+      const double vol = signed_volume_approx(mesh_.points[k[0]], mesh_.points[k[1]], mesh_.points[k[2]], mesh_.points[k[3]]);
+      out.min_volume = std::min(out.min_volume, vol);
+      if (nb) out.negative_volume += std::max(0.0, -vol);
     }
-    const bool ok = goal == Goal::Repair ? out.bad < before.bad && (least_violating || !new_bad)
-                                         : !new_bad && out.min_volume > before.min_volume;
+    const bool ok = goal == Goal::Repair    ? out.bad < before.bad && (least_violating || !new_bad)
+                    : goal == Goal::Descend ? out.bad <= before.bad && !new_bad &&
+                                                  out.negative_volume < 0.999 * before.negative_volume
+                                            : !new_bad && out.min_volume > before.min_volume;
     bool folds = false;
     if (ok)
       for (std::size_t r = tri_offsets_[v], i = 0; r < tri_offsets_[v + 1]; ++r, ++i) {
@@ -309,6 +386,7 @@ class SurfaceCorrector {
     Before before;
     before.bad = ball_bad(v);
     before.min_volume = min_volume(v);
+    before.negative_volume = negative_volume(v);
     for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r) before.positive.push_back(triangle_positive(r));
     const bool repair = goal == Goal::Repair;
 
@@ -402,6 +480,7 @@ class SurfaceCorrector {
   std::vector<std::uint8_t> bad_;                          // per tet: non-positive (exact)
   std::vector<std::uint8_t> movable_;                      // constrained, unfixed, on no other target's surface
   std::size_t shared_ = 0;
+  std::size_t descents_ = 0;
 };
 
 void check_input(const TetMesh& mesh, const MeshTopology& topo, const std::vector<ConstrainedSurface>& surfaces,
@@ -475,9 +554,11 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     ++rep.rounds;
     // Correction method 2 on the constrained vertices of the non-positive tets.
     sc.load(cur);
+    const std::size_t descents_before = sc.descents();
     const std::size_t moves = sc.pass(rep);
-    std::size_t changes = moves;
-    if (moves > 0) cur = exact_census(mesh);
+    const std::size_t descents = sc.descents() - descents_before;
+    std::size_t changes = moves + descents;
+    if (moves > 0 || descents > 0) cur = exact_census(mesh);
     // Correction method 1 on what is left, when the surface moves changed
     // its problem or it has not run yet (a stuck method 1 stays stuck on
     // unchanged positions).
@@ -487,7 +568,7 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     if (non_positive < best) {
       best = non_positive;
       stagnant = 0;
-    } else {
+    } else if (descents == 0) {
       ++stagnant;
     }
     if (changes == 0) break;

@@ -147,11 +147,17 @@ struct SurfaceCorrectionOptions {
   /// false to refuse it. Asked only for trials that passed the exact tests.
   std::function<bool(std::int32_t, const Point3&, const std::vector<Point3>&)> validator;
   std::function<void(const SurfaceCorrectionProgress&)> progress;
+  /// When no trial repairs a vertex: step it along its surface so that its
+  /// non-positive tets become less negative (no new non-positive tet, no
+  /// fold; exact rules), and keep going while such steps happen, up to
+  /// max_rounds. A descent towards repairs that single moves cannot reach.
+  bool descend = true;
 };
 
 struct SurfaceCorrectionReport {
   Census before, after;
   std::size_t rounds = 0;
+  std::size_t descent_moves = 0;      ///< Goal::Descend steps (not repairs by themselves)
   std::size_t surface_moves = 0;      ///< constrained vertices moved along their target
   std::size_t least_violating_moves = 0;  ///< of which from the least-violating trials (K(v) missed S)
   std::size_t neighbour_moves = 0;    ///< of which link vertices moved to make room for a repair

@@ -687,3 +687,50 @@ TEST_CASE("bad input to surface correction throws invalid_argument", "[surface_c
   TetMesh m = b.mesh;
   CHECK_THROWS_AS(vsdm::correct_with_surfaces(m, other, surfaces, good), std::invalid_argument);
 }
+
+TEST_CASE("descent steps along the surface repair what single moves cannot", "[surface_correction]") {
+  // Surface moves only, jitter 0.6 of a cell: without descent some tets
+  // with four constrained vertices stay; with it, never more stay, fewer
+  // in all, and the exact rules still hold (oracle count, folds, on target).
+  const vsdm::SphereTarget s({0, 0, 0}, 1.0);
+  std::size_t left_with = 0, left_without = 0, descents = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    std::size_t left[2] = {0, 0};
+    for (const bool descend : {false, true}) {
+      BallMesh b = sphere_ball(8, s);
+      vsdm::Rng rng(seed);
+      const double h = 2.0 / 8;
+      for (std::size_t v = 0; v < b.mesh.points.size(); ++v)
+        if (b.surface_of[v] == 0) {
+          Point3 p = b.mesh.points[v];
+          for (double& x : p) x += 0.6 * h * rng.uniform(-1, 1);
+          b.mesh.points[v] = s.project(p);
+        }
+      const std::vector<std::uint8_t> folded_before = oracle_folded(b.mesh.points, b.boundary, s.centre());
+      std::vector<std::uint8_t> fixed(b.mesh.points.size(), 0);
+      for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = b.surface_of[v] < 0;
+      const vsdm::MeshTopology topo = vsdm::MeshTopology::build(b.mesh);
+      vsdm::SurfaceCorrectionOptions opt;
+      opt.surface_of = b.surface_of;
+      opt.fixed = fixed;
+      opt.descend = descend;
+      const vsdm::SurfaceCorrectionReport r = vsdm::correct_with_surfaces(b.mesh, topo, {{&s, b.boundary}}, opt);
+      left[descend] = oracle_non_positive(b.mesh);
+      CHECK(left[descend] == r.after.total() - r.after.positive);
+      if (!descend) CHECK(r.descent_moves == 0);
+      descents += r.descent_moves;
+      const std::vector<std::uint8_t> folded_after = oracle_folded(b.mesh.points, b.boundary, s.centre());
+      for (std::size_t i = 0; i < folded_after.size(); ++i)
+        if (!folded_before[i]) REQUIRE(!folded_after[i]);
+      for (std::size_t v = 0; v < b.mesh.points.size(); ++v)
+        if (!fixed[v]) REQUIRE(sphere_distance(s, b.mesh.points[v]) <= 1e-12L);
+    }
+    INFO("seed " << seed);
+    CHECK(left[1] <= left[0]);
+    left_without += left[0];
+    left_with += left[1];
+  }
+  CHECK(left_without > 0);  // the case needs it
+  CHECK(left_with < left_without);
+  CHECK(descents > 0);
+}
