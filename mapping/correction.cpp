@@ -201,42 +201,8 @@ class Corrector {
     std::vector<std::int32_t> bad_tets;
     for (std::size_t t = 0; t < sign_.size(); ++t)
       if (sign_[t] != Sign::Positive) bad_tets.push_back(static_cast<std::int32_t>(t));
-    // Bad tets sharing a vertex are one cluster.
-    UnionFind uf(bad_tets.size());
-    std::vector<std::int32_t> owner(mesh_.points.size(), -1);
-    for (std::size_t i = 0; i < bad_tets.size(); ++i)
-      for (std::int32_t v : mesh_.tets[bad_tets[i]]) {
-        if (owner[v] < 0) owner[v] = static_cast<std::int32_t>(i);
-        else uf.unite(owner[v], static_cast<std::int32_t>(i));
-      }
-    std::vector<StuckCluster> out;
-    std::vector<std::int32_t> index(bad_tets.size(), -1);
-    for (std::size_t i = 0; i < bad_tets.size(); ++i) {
-      const std::int32_t r = uf.find(static_cast<std::int32_t>(i));
-      if (index[r] < 0) {
-        index[r] = static_cast<std::int32_t>(out.size());
-        out.emplace_back();
-      }
-      StuckCluster& c = out[index[r]];
-      c.tets.push_back(bad_tets[i]);
-      bool all_fixed = true;
-      for (std::int32_t v : mesh_.tets[bad_tets[i]]) all_fixed &= opt_.fixed[v] != 0;
-      if (all_fixed) ++c.tets_all_fixed;
-    }
-    std::vector<std::uint8_t> seen(mesh_.points.size(), 0);
-    for (StuckCluster& c : out)
-      for (std::int32_t t : c.tets)
-        for (std::int32_t v : mesh_.tets[t]) {
-          if (opt_.fixed[v] || seen[v]) continue;
-          seen[v] = 1;
-          ++c.free_vertices;
-          const KernelResult k =
-              analyze_kernel(link_halfspaces(mesh_, topo_, v), link_box(mesh_, topo_, v), {}, &stats);
-          if (k.kind == KernelKind::Empty) ++c.kernel_empty;
-          if (k.kind == KernelKind::Flat) ++c.kernel_flat;
-          if (k.kind == KernelKind::Thin) ++c.kernel_thin;
-        }
-    return out;
+    const auto free = [this](std::int32_t v) { return opt_.fixed[v] == 0; };
+    return stuck_clusters(mesh_, topo_, bad_tets, free, free, &stats);
   }
 
  private:
@@ -388,6 +354,47 @@ class Corrector {
 };
 
 }  // namespace
+
+std::vector<StuckCluster> stuck_clusters(const TetMesh& mesh, const MeshTopology& topo,
+                                         const std::vector<std::int32_t>& bad_tets,
+                                         const std::function<bool(std::int32_t)>& is_free,
+                                         const std::function<bool(std::int32_t)>& movable, KernelStats* stats) {
+  // Bad tets sharing a vertex are one cluster.
+  UnionFind uf(bad_tets.size());
+  std::vector<std::int32_t> owner(mesh.points.size(), -1);
+  for (std::size_t i = 0; i < bad_tets.size(); ++i)
+    for (std::int32_t v : mesh.tets[bad_tets[i]]) {
+      if (owner[v] < 0) owner[v] = static_cast<std::int32_t>(i);
+      else uf.unite(owner[v], static_cast<std::int32_t>(i));
+    }
+  std::vector<StuckCluster> out;
+  std::vector<std::int32_t> index(bad_tets.size(), -1);
+  for (std::size_t i = 0; i < bad_tets.size(); ++i) {
+    const std::int32_t r = uf.find(static_cast<std::int32_t>(i));
+    if (index[r] < 0) {
+      index[r] = static_cast<std::int32_t>(out.size());
+      out.emplace_back();
+    }
+    StuckCluster& c = out[index[r]];
+    c.tets.push_back(bad_tets[i]);
+    bool all_fixed = true;
+    for (std::int32_t v : mesh.tets[bad_tets[i]]) all_fixed = all_fixed && !is_free(v);
+    if (all_fixed) ++c.tets_all_fixed;
+  }
+  std::vector<std::uint8_t> seen(mesh.points.size(), 0);
+  for (StuckCluster& c : out)
+    for (std::int32_t t : c.tets)
+      for (std::int32_t v : mesh.tets[t]) {
+        if (!movable(v) || seen[v]) continue;
+        seen[v] = 1;
+        if (is_free(v)) ++c.free_vertices;
+        const KernelResult k = analyze_kernel(link_halfspaces(mesh, topo, v), link_box(mesh, topo, v), {}, stats);
+        if (k.kind == KernelKind::Empty) ++c.kernel_empty;
+        if (k.kind == KernelKind::Flat) ++c.kernel_flat;
+        if (k.kind == KernelKind::Thin) ++c.kernel_thin;
+      }
+  return out;
+}
 
 CorrectionReport correct_inversions(TetMesh& mesh, const CorrectionOptions& opt) {
   if (opt.fixed.size() != mesh.points.size())

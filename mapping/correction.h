@@ -79,6 +79,16 @@ struct CorrectionReport {
   bool success() const { return after.all_positive(); }
 };
 
+/// Groups non-positive tets (ascending ids) into clusters sharing a vertex,
+/// and counts per cluster its free vertices (is_free), its tets with no
+/// free vertex, and the kernel outcome of each of its movable vertices
+/// (movable; every vertex counted once). Shared by methods 1 and 2.
+std::vector<StuckCluster> stuck_clusters(const TetMesh& mesh, const MeshTopology& topo,
+                                         const std::vector<std::int32_t>& bad_tets,
+                                         const std::function<bool(std::int32_t)>& is_free,
+                                         const std::function<bool(std::int32_t)>& movable,
+                                         KernelStats* stats = nullptr);
+
 /// Runs Correction method 1 in place. std::invalid_argument when `fixed` has
 /// the wrong size or an index is out of range (validate first).
 CorrectionReport correct_inversions(TetMesh& mesh, const CorrectionOptions& options);

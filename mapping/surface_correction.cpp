@@ -10,7 +10,6 @@
 #include "kernel/kernel_polytope.h"
 #include "kernel/link_kernel.h"
 #include "kernel/orientation.h"
-#include "kernel/union_find.h"
 #include "mapping/ellipsoid_target.h"
 #include "mapping/sphere_target.h"
 
@@ -189,41 +188,8 @@ class SurfaceCorrector {
     std::vector<std::int32_t> bad_tets = c.negative_ids;
     bad_tets.insert(bad_tets.end(), c.zero_ids.begin(), c.zero_ids.end());
     std::sort(bad_tets.begin(), bad_tets.end());
-    // Bad tets sharing a vertex are one cluster.
-    UnionFind uf(bad_tets.size());
-    std::vector<std::int32_t> owner(mesh_.points.size(), -1);
-    for (std::size_t i = 0; i < bad_tets.size(); ++i)
-      for (std::int32_t v : mesh_.tets[bad_tets[i]]) {
-        if (owner[v] < 0) owner[v] = static_cast<std::int32_t>(i);
-        else uf.unite(owner[v], static_cast<std::int32_t>(i));
-      }
-    std::vector<StuckCluster> out;
-    std::vector<std::int32_t> index(bad_tets.size(), -1);
-    std::vector<std::uint8_t> seen(mesh_.points.size(), 0);
-    for (std::size_t i = 0; i < bad_tets.size(); ++i) {
-      const std::int32_t r = uf.find(static_cast<std::int32_t>(i));
-      if (index[r] < 0) {
-        index[r] = static_cast<std::int32_t>(out.size());
-        out.emplace_back();
-      }
-      StuckCluster& cl = out[index[r]];
-      cl.tets.push_back(bad_tets[i]);
-      bool all_fixed = true;
-      for (std::int32_t v : mesh_.tets[bad_tets[i]]) all_fixed &= !free_vertex(v);
-      if (all_fixed) ++cl.tets_all_fixed;
-    }
-    for (StuckCluster& cl : out)
-      for (std::int32_t t : cl.tets)
-        for (std::int32_t v : mesh_.tets[t]) {
-          if (fixed(v) || seen[v]) continue;
-          seen[v] = 1;
-          if (free_vertex(v)) ++cl.free_vertices;
-          const KernelResult k = analyze_kernel(link_halfspaces(mesh_, topo_, v), link_box(mesh_, topo_, v));
-          if (k.kind == KernelKind::Empty) ++cl.kernel_empty;
-          if (k.kind == KernelKind::Flat) ++cl.kernel_flat;
-          if (k.kind == KernelKind::Thin) ++cl.kernel_thin;
-        }
-    return out;
+    return stuck_clusters(mesh_, topo_, bad_tets, [this](std::int32_t v) { return free_vertex(v); },
+                          [this](std::int32_t v) { return !fixed(v); });
   }
 
  private:
