@@ -118,11 +118,7 @@ int run_map(const Args& args) {
   TetMesh model;
   VolumeTargetSpec spec;
   try {
-    ReadInfo info;
-    info.want_sha256 = true;
-    model = read_mesh(model_path, &info);
-    run.model_sha256 = digest_of(info);
-    run.model_format = std::string(to_string(info.format)) + " " + info.version;
+    model = read_mesh_with_digest(model_path, run.model_sha256, &run.model_format);
     spec = read_volume_target(*target_path, run.target_files, run.target_notes);
   } catch (const ParseError& e) {
     progress.end_line();
@@ -143,7 +139,6 @@ int run_map(const Args& args) {
   progress.end_line();
 
   // Write, read back, certify what was read.
-  MeshFields fields;  // the .mesh output has none; the .vtu has them all
   try {
     write_mesh(out_path, result.mapped);
   } catch (const ParseError& e) {
@@ -154,10 +149,7 @@ int run_map(const Args& args) {
   }
   TetMesh written;
   try {
-    ReadInfo info;
-    info.want_sha256 = true;
-    written = read_mesh(out_path, &info);
-    run.out_sha256 = digest_of(info);
+    written = read_mesh_with_digest(out_path, run.out_sha256);
   } catch (const ParseError& e) {
     std::fprintf(stderr, "vsdm map: reading back %s failed: %s\n", out_path.c_str(), e.what());
     return kInternal;

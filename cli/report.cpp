@@ -203,6 +203,15 @@ std::string digest_of(const ReadInfo& info) {
   return all;
 }
 
+TetMesh read_mesh_with_digest(const std::string& path, std::string& digest, std::string* format) {
+  ReadInfo info;
+  info.want_sha256 = true;
+  TetMesh m = read_mesh(path, &info);
+  digest = digest_of(info);
+  if (format) *format = std::string(to_string(info.format)) + " " + info.version;
+  return m;
+}
+
 std::string fmt(const char* format, double x) {
   char buf[128];
   std::snprintf(buf, sizeof buf, format, x);

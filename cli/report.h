@@ -20,6 +20,9 @@ void write_topology_json(JsonWriter& j, const MeshValidation& v);
 
 /// The SHA-256 of every file read, space-separated (two for a TetGen pair).
 std::string digest_of(const ReadInfo& info);
+/// Reads a mesh with the SHA-256 of its files (digest_of) and its format
+/// ("MEDIT 2"); ParseError as read_mesh.
+TetMesh read_mesh_with_digest(const std::string& path, std::string& digest, std::string* format = nullptr);
 /// printf of one double ("%.1f s"), for report lines.
 std::string fmt(const char* format, double x);
 

@@ -76,10 +76,7 @@ int run_untangle(const Args& args) {
   TetMesh mesh;
   std::string in_digest;
   try {
-    ReadInfo info;
-    info.want_sha256 = true;
-    mesh = read_mesh(in, &info);
-    in_digest = digest_of(info);
+    mesh = read_mesh_with_digest(in, in_digest);
   } catch (const ParseError& e) {
     std::fprintf(stderr, "vsdm untangle: %s\n", e.what());
     return kUnreadable;
@@ -134,10 +131,7 @@ int run_untangle(const Args& args) {
   TetMesh written;
   std::string out_digest;
   try {
-    ReadInfo info;
-    info.want_sha256 = true;
-    written = read_mesh(out, &info);
-    out_digest = digest_of(info);
+    written = read_mesh_with_digest(out, out_digest);
   } catch (const ParseError& e) {
     std::fprintf(stderr, "vsdm untangle: reading back %s failed: %s\n", out.c_str(), e.what());
     return kInternal;

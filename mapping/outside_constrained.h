@@ -15,12 +15,13 @@
 #include <vector>
 
 #include "kernel/tet_mesh.h"
+#include "kernel/topology.h"
 
 namespace vsdm {
 
 /// Per structure (a label set): the tets outside it whose four vertices
-/// lie on its surface. The mesh must be valid.
-std::vector<std::size_t> count_outside_constrained_tets(const TetMesh& mesh,
+/// lie on its surface. topo: the mesh's topology.
+std::vector<std::size_t> count_outside_constrained_tets(const TetMesh& mesh, const MeshTopology& topo,
                                                         const std::vector<std::vector<std::int32_t>>& structures);
 
 }  // namespace vsdm

@@ -189,19 +189,13 @@ void Pipeline::check_input() {
       if (i.severity == Severity::Error) msg += " " + i.message;
     throw VsdmInputError(msg);
   }
+  // Among the obstacles: a structure touching the outer surface or another
+  // structure (the concurrent v5 relies on the latter).
   if (!val.mappable_to_ball()) {
     std::string msg = "the model cannot be mapped to a ball:";
     for (const std::string& o : val.obstacles) msg += " " + o + ";";
     msg.pop_back();
     throw VsdmInputError(msg);
-  }
-  for (std::size_t k = 0; k < val.structures.size(); ++k) {
-    const StructureReport& s = val.structures[k];
-    if (!s.touches.empty())
-      throw VsdmInputError("structure " + label_text(s.labels) + " shares vertices with structure " +
-                           label_text(val.structures[s.touches[0]].labels) +
-                           ": their surfaces cannot go onto two disjoint inner targets (mesh-image --detach-inner "
-                           "keeps them apart)");
   }
   const Census c = exact_census(model_);
   if (!c.all_positive())
@@ -470,13 +464,11 @@ void Pipeline::table() {
 
 VsdmResult Pipeline::run() {
   check_input();
-  std::vector<std::vector<std::int32_t>> structure_labels;
-  for (const InnerTargetSpec& s : spec_.inner) structure_labels.push_back(s.labels);
-  r_.outside_constrained = count_outside_constrained_tets(model_, structure_labels);
   r_.mapped = model_;
   topo_ = MeshTopology::build(model_);
   std::vector<std::vector<std::int32_t>> structures;
   for (const InnerTargetSpec& s : spec_.inner) structures.push_back(s.labels);
+  r_.outside_constrained = count_outside_constrained_tets(model_, topo_, structures);
   classes_ = classify_vertices(model_, topo_, structures);
   const std::size_t nv = model_.points.size();
   oms_.assign(nv, 0);

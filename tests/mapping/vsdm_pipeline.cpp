@@ -239,10 +239,10 @@ TEST_CASE("outside tets with four vertices on a structure's surface are counted"
     return n;
   };
   const TetMesh convex = block_model(6, {{2, 3, 2, 3, 2, 3, 12}});
-  CHECK(count_outside_constrained_tets(convex, {{12}}) == std::vector<std::size_t>{0});
+  CHECK(count_outside_constrained_tets(convex, MeshTopology::build(convex), {{12}}) == std::vector<std::size_t>{0});
   CHECK(direct(convex) == 0);
   const TetMesh c = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
-  const std::vector<std::size_t> n = count_outside_constrained_tets(c, {{12}});
+  const std::vector<std::size_t> n = count_outside_constrained_tets(c, MeshTopology::build(c), {{12}});
   CHECK(n[0] >= 24);  // at least the 6 tets of each of the 4 gap cells
   CHECK(n[0] == direct(c));
 }
