@@ -171,6 +171,16 @@ bool in_set(const std::vector<std::int32_t>& set, std::int32_t label) {
 
 }  // namespace
 
+std::vector<std::int32_t> link_vertices(const TetMesh& mesh, const MeshTopology& topo, std::int32_t v) {
+  std::vector<std::int32_t> out;
+  for (const std::int32_t t : topo.one_ball(v))
+    for (const std::int32_t w : mesh.tets[t])
+      if (w != v) out.push_back(w);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 std::vector<Triangle> label_set_surface(const TetMesh& mesh, const MeshTopology& topo,
                                         const std::vector<std::int32_t>& labels) {
   std::vector<Triangle> out;

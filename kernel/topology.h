@@ -109,6 +109,10 @@ struct VertexClasses {
 VertexClasses classify_vertices(const TetMesh& mesh, const MeshTopology& topo,
                                 const std::vector<std::vector<std::int32_t>>& structures);
 
+/// The vertices of the link of v (every other vertex of its 1-ball's
+/// tets), ascending, each once.
+std::vector<std::int32_t> link_vertices(const TetMesh& mesh, const MeshTopology& topo, std::int32_t v);
+
 /// The closed surface of a label set, oriented outwards from the set: every
 /// face with exactly one side in the set (a boundary face counts when its
 /// tet is in the set).

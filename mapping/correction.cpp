@@ -212,15 +212,7 @@ class Corrector {
     return false;
   }
 
-  std::vector<std::int32_t> link_vertices(std::int32_t v) const {
-    std::vector<std::int32_t> out;
-    for (std::int32_t t : topo_.one_ball(v))
-      for (std::int32_t w : mesh_.tets[t])
-        if (w != v) out.push_back(w);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
-  }
+  std::vector<std::int32_t> link_vertices(std::int32_t v) const { return vsdm::link_vertices(mesh_, topo_, v); }
 
   // Whether K(v) was found without interior and no vertex of v's link has
   // moved since: then it still has none (K(v) depends on the link only).

@@ -2,6 +2,7 @@
 #include "kernel/topology.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include <catch2/catch.hpp>
@@ -125,4 +126,26 @@ TEST_CASE("out-of-range indices are refused", "[topology]") {
   TetMesh m = cube(1);
   m.tets[2][1] = 99;
   CHECK_THROWS_AS(MeshTopology::build(m), std::invalid_argument);
+}
+
+TEST_CASE("link_vertices of a Kuhn-cube interior vertex are its 14 edge neighbours", "[topology]") {
+  // In the Kuhn subdivision every interior vertex has 14 edge neighbours:
+  // 6 along the axes, 6 along the face diagonals of one direction, and 2
+  // along the main diagonal.
+  vsdm::CubeMeshOptions c;
+  c.n = 2;
+  const vsdm::TetMesh m = vsdm::make_cube_mesh(c);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  std::int32_t centre = -1;
+  for (std::size_t v = 0; v < m.points.size(); ++v)
+    if (m.points[v] == vsdm::Point3{0.5, 0.5, 0.5}) centre = static_cast<std::int32_t>(v);
+  REQUIRE(centre >= 0);
+  const std::vector<std::int32_t> link = vsdm::link_vertices(m, topo, centre);
+  CHECK(link.size() == 14);
+  CHECK(std::is_sorted(link.begin(), link.end()));
+  CHECK(std::adjacent_find(link.begin(), link.end()) == link.end());
+  CHECK(std::find(link.begin(), link.end(), centre) == link.end());
+  // Every link vertex is one cell step away along each axis at most.
+  for (const std::int32_t w : link)
+    for (int k = 0; k < 3; ++k) CHECK(std::fabs(m.points[w][k] - 0.5) <= 0.5);
 }

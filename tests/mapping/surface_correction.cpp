@@ -147,6 +147,19 @@ vsdm::Matrix3 rotation(Point3 u, double th) {
            {u[2] * u[0] * C - u[1] * s, u[2] * u[1] * C + u[0] * s, c + u[2] * u[2] * C}}};
 }
 
+// Moves every boundary vertex of an n = 8 ball by up to `share` of a cell
+// along each axis, then back onto the sphere (seeded).
+void jitter_on_sphere(BallMesh& b, const vsdm::SphereTarget& s, double share, std::uint64_t seed) {
+  vsdm::Rng rng(seed);
+  const double h = 2.0 * s.radius() / 8;
+  for (std::size_t v = 0; v < b.mesh.points.size(); ++v)
+    if (b.surface_of[v] == 0) {
+      Point3 p = b.mesh.points[v];
+      for (double& x : p) x += share * h * rng.uniform(-1, 1);
+      b.mesh.points[v] = s.project(p);
+    }
+}
+
 }  // namespace
 
 TEST_CASE("target_level on hand-computed points", "[surface_correction]") {
@@ -278,14 +291,7 @@ TEST_CASE("jittered sphere maps are repaired and no surface triangle folds", "[s
   for (const bool method1_first : {true, false})
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       BallMesh b = sphere_ball(8, s);
-      vsdm::Rng rng(seed);
-      const double h = 2.0 * s.radius() / 8;
-      for (std::size_t v = 0; v < b.mesh.points.size(); ++v)
-        if (b.surface_of[v] == 0) {
-          Point3 p = b.mesh.points[v];
-          for (double& x : p) x += 0.25 * h * rng.uniform(-1, 1);
-          b.mesh.points[v] = s.project(p);
-        }
+      jitter_on_sphere(b, s, 0.25, seed);
       const std::size_t bad_before = oracle_non_positive(b.mesh);
       REQUIRE(bad_before >= 3);
       const std::vector<std::uint8_t> folded_before = oracle_folded(b.mesh.points, b.boundary, s.centre());
@@ -321,14 +327,7 @@ TEST_CASE("heavily jittered sphere maps need link vertices to make room", "[surf
   std::size_t neighbour_moves = 0;
   for (std::uint64_t seed : {3u, 4u}) {
     BallMesh b = sphere_ball(8, s);
-    vsdm::Rng rng(seed);
-    const double h = 2.0 * s.radius() / 8;
-    for (std::size_t v = 0; v < b.mesh.points.size(); ++v)
-      if (b.surface_of[v] == 0) {
-        Point3 p = b.mesh.points[v];
-        for (double& x : p) x += 0.4 * h * rng.uniform(-1, 1);
-        b.mesh.points[v] = s.project(p);
-      }
+    jitter_on_sphere(b, s, 0.4, seed);
     REQUIRE(oracle_non_positive(b.mesh) > 50);
     const std::vector<std::uint8_t> folded_before = oracle_folded(b.mesh.points, b.boundary, s.centre());
     std::vector<std::uint8_t> fixed(b.mesh.points.size(), 0);
@@ -698,14 +697,7 @@ TEST_CASE("descent steps along the surface repair what single moves cannot", "[s
     std::size_t left[2] = {0, 0};
     for (const bool descend : {false, true}) {
       BallMesh b = sphere_ball(8, s);
-      vsdm::Rng rng(seed);
-      const double h = 2.0 / 8;
-      for (std::size_t v = 0; v < b.mesh.points.size(); ++v)
-        if (b.surface_of[v] == 0) {
-          Point3 p = b.mesh.points[v];
-          for (double& x : p) x += 0.6 * h * rng.uniform(-1, 1);
-          b.mesh.points[v] = s.project(p);
-        }
+      jitter_on_sphere(b, s, 0.6, seed);
       const std::vector<std::uint8_t> folded_before = oracle_folded(b.mesh.points, b.boundary, s.centre());
       std::vector<std::uint8_t> fixed(b.mesh.points.size(), 0);
       for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = b.surface_of[v] < 0;
