@@ -15,6 +15,7 @@ add_library(vsdm_kernel
   # Surface predicates (issue 5)
   surface_predicates.cpp  # CGAL
   cube_mesh.cpp
+  chords.cpp
 )
 target_include_directories(vsdm_kernel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_kernel PRIVATE CGAL::CGAL)

@@ -26,6 +26,7 @@ add_executable(test_kernel
   kernel/link_kernel.cpp
   kernel/exact_lp.cpp
   kernel/kernel_polytope.cpp
+  kernel/chords.cpp
 )
 target_link_libraries(test_kernel PRIVATE vsdm_test_main vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 catch_discover_tests(test_kernel EXTRA_ARGS --warn NoTests)
