@@ -14,6 +14,7 @@ add_executable(vsdm
   target_input.cpp
   mesh_image_command.cpp    # issue 4
   phantom_command.cpp       # issue 4
+  split_chords_command.cpp  # outer chords (issue 6)
 )
 target_include_directories(vsdm PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vsdm PRIVATE vsdm_mesher vsdm_mapping vsdm_io vsdm_kernel)

@@ -32,6 +32,10 @@ const char* kUsageText =
     "      exit 0 only when it is mappable to a ball\n"
     "  phantom OUT [--size TETS] [--seed S] [--report R.json] [--quiet]\n"
     "      the built-in brain-like phantom with two putamina (labels 1, 12, 51)\n"
+    "  split-chords IN OUT --inner LABELS [--inner LABELS]... [--report R.json] [--quiet]\n"
+    "      split every edge outside a structure joining two of its surface vertices (an\n"
+    "      outer chord, which vSDM cannot map onto a convex target); mesh-image and\n"
+    "      phantom do it by default\n"
     "  demo [--keep DIR]\n"
     "      the main job on built-in input: phantom -> map -> certified map and Table 1\n"
     "  map-surface MODEL TARGET OUT [--landmarks F] [--report R.json] [--seed S] [--mu-s M]\n"
@@ -40,7 +44,8 @@ const char* kUsageText =
     "      (sphere or ellipsoid as .json, or a surface file) without foldovers (mSDM m1-m4);\n"
     "      writes OUT, reads it back and certifies it with exact predicates\n"
     "  map MODEL --target T.json|TARGET.mesh -o OUT [--report R.json] [--vtu V.vtu] [--seed S]\n"
-    "      [--threads N] [--mu-v X] [--sweeps N] [--fill F] [--inner-margin M] [--quiet]\n"
+    "      [--threads N] [--mu-v X] [--sweeps N] [--fill F] [--inner-margin M] [--inner-attempts N]\n"
+    "      [--quiet]\n"
     "      vSDM (steps v1-v8): map a labelled tet mesh onto a ball holding ellipsoids, its\n"
     "      outer surface onto the outer target and each inner structure onto its own;\n"
     "      writes OUT, reads it back and certifies it (zero inverted tets, exact predicates)\n"
@@ -69,6 +74,7 @@ int main(int argc, char** argv) {
     if (cmd == "map") return run_map(args);
     if (cmd == "mesh-image") return run_mesh_image(args);
     if (cmd == "phantom") return run_phantom(args);
+    if (cmd == "split-chords") return run_split_chords(args);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
       std::fputs(kUsageText, stdout);
       return kOk;

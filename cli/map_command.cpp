@@ -68,7 +68,7 @@ class StageProgress {
 
 int run_map(const Args& args) {
   const Options o(args,
-                  {"target", "output", "report", "vtu", "seed", "threads", "mu-v", "fill", "sweeps", "inner-margin",
+                  {"target", "output", "report", "vtu", "seed", "threads", "mu-v", "fill", "sweeps", "inner-margin", "inner-attempts",
                    "max-ids"},
                   {"quiet"});
   if (o.positional().size() != 1) throw UsageError{"map takes one model (a labelled tet mesh)"};
@@ -101,6 +101,8 @@ int run_map(const Args& args) {
   opt.fill = o.double_value("fill", opt.fill, 0.05, 1.0);
   opt.preserving_sweeps = static_cast<std::size_t>(o.int_value("sweeps", static_cast<std::int64_t>(opt.preserving_sweeps), 0, 100000));
   opt.inner_margin = o.double_value("inner-margin", opt.inner_margin, 0.0, 0.5);
+  opt.inner_attempts = static_cast<std::size_t>(
+      o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
   const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const bool quiet = o.flag("quiet");
   StageProgress progress(quiet);

@@ -172,10 +172,18 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("fill").value(run.options.fill);
   j.key("inner_margin").value(run.options.inner_margin);
   j.key("preserving_sweeps").value(static_cast<std::uint64_t>(run.options.preserving_sweeps));
+  j.key("inner_attempts").value(static_cast<std::uint64_t>(run.options.inner_attempts));
   j.key("threads").value(static_cast<std::uint64_t>(run.options.threads));
   j.end_object();
-  j.key("outside_constrained_tets").begin_array();
-  for (const std::size_t n : r.outside_constrained) j.value(static_cast<std::uint64_t>(n));
+  j.key("chords").begin_array();  // of the model (kernel/chords.h)
+  for (std::size_t k = 0; k < r.chords.outer.size(); ++k) {
+    j.begin_object();
+    j.key("outer_chords").value(static_cast<std::uint64_t>(r.chords.outer[k].size()));
+    j.key("inner_chords").value(static_cast<std::uint64_t>(r.chords.inner[k].size()));
+    j.key("four_ims_tets_outside").value(static_cast<std::uint64_t>(r.chords.four_ims_outside[k]));
+    j.key("four_ims_tets_inside").value(static_cast<std::uint64_t>(r.chords.four_ims_inside[k]));
+    j.end_object();
+  }
   j.end_array();
   j.key("alignment").begin_object();
   j.key("scale").value(r.alignment.scale);

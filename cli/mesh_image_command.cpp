@@ -274,7 +274,7 @@ int stop(JsonWriter& j, const std::optional<std::string>& report, int code, cons
 int run_mesh_image(const Args& args) {
   const Options o(args,
                   {"organ", "inner", "size", "inner-size", "facet-distance", "bulk-label", "seed", "report", "closing",
-                   "max-closing", "max-vertices", "max-ids"},
+                   "max-closing", "max-vertices", "max-ids", "chords"},
                   {"no-repair", "detach-inner", "quiet"});
   if (o.positional().size() != 2) throw UsageError{"mesh-image takes an image (.inr, .inr.gz) and an output mesh"};
   const std::string& image_path = o.positional()[0];
@@ -294,6 +294,8 @@ int run_mesh_image(const Args& args) {
   mo.repair.max_closing_radius = static_cast<int>(o.int_value("max-closing", 8, 0, 64));
   mo.max_vertices = static_cast<std::size_t>(o.int_value("max-vertices", 4000000, 0, 1000000000));
   const std::size_t max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
+  const std::string chords = o.value("chords").value_or("both");
+  if (chords != "none") parse_chord_sides(chords);  // the syntax, before any work
   const bool quiet = o.flag("quiet");
   const auto report = o.value("report");
   if (same_file(out_path, image_path)) throw UsageError{"the output would overwrite the input " + image_path};
@@ -467,6 +469,8 @@ int run_mesh_image(const Args& args) {
 
   progress("meshed: " + std::to_string(model.mesh.points.size()) + " vertices, " +
            std::to_string(model.mesh.tets.size()) + " tets");
+  if (chords != "none" && !structures.empty())
+    text += split_chords_for_output(model.mesh, structures, parse_chord_sides(chords), j, progress);
   ModelOutcome r = finish_model(model.mesh, out_path, structures, max_ids, j, progress);
   if (r.exit_code == kInvalidMesh) {
     // Say what would fix it: the voxels usually showed it already.

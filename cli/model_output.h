@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/json_writer.h"
+#include "kernel/chords.h"
 #include "kernel/tet_mesh.h"
 
 namespace vsdm::cli {
@@ -54,5 +55,14 @@ ModelOutcome finish_model(const TetMesh& mesh, const std::string& path,
 /// when the report cannot be written). command names the command in messages.
 int emit_model_report(const char* command, const std::string& text, const ModelOutcome& r, bool quiet,
                       const std::optional<std::string>& report, const std::string& json);
+
+/// --chords both|outer (UsageError otherwise; "none" is the caller's).
+ChordSides parse_chord_sides(const std::string& s);
+
+/// Splits the chords of the structures (kernel/chords.h) before a
+/// mesh is written: the report lines ("  chords     ...") and a "chords"
+/// member of j. Implemented in split_chords_command.cpp.
+std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
+                                    ChordSides sides, JsonWriter& j, const Progress& progress);
 
 }  // namespace vsdm::cli

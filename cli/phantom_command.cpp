@@ -16,7 +16,7 @@
 
 namespace vsdm::cli {
 int run_phantom(const Args& args) {
-  const Options o(args, {"size", "seed", "cell-size", "report", "max-ids"}, {"quiet"});
+  const Options o(args, {"size", "seed", "cell-size", "report", "max-ids", "chords"}, {"quiet"});
   if (o.positional().size() != 1) throw UsageError{"phantom takes an output mesh file"};
   const std::string& out_path = o.positional()[0];
   PhantomOptions po;
@@ -24,6 +24,8 @@ int run_phantom(const Args& args) {
   po.seed = static_cast<std::uint64_t>(o.int_value("seed", 1, 0, INT64_MAX));
   po.cell_size = o.double_value("cell-size", 0.0, 0.5, 100.0);
   const std::size_t max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
+  const std::string chords = o.value("chords").value_or("both");
+  if (chords != "none") parse_chord_sides(chords);  // the syntax, before any work
   const bool quiet = o.flag("quiet");
   const auto report = o.value("report");
   if (report && *report == out_path) throw UsageError{"--report must name a file other than the output"};
@@ -37,7 +39,7 @@ int run_phantom(const Args& args) {
   const double h = po.cell_size > 0 ? po.cell_size : phantom_cell_size(po.target_tets);
   progress("meshing the phantom: seed " + std::to_string(po.seed) + ", cell size " + fmt("%.3g", h) + " mm");
   PhantomInfo info;
-  const TetMesh mesh = make_phantom(po, &info);
+  TetMesh mesh = make_phantom(po, &info);
   progress("meshed: " + std::to_string(mesh.points.size()) + " vertices, " + std::to_string(mesh.tets.size()) +
            " tets");
 
@@ -65,6 +67,8 @@ int run_phantom(const Args& args) {
   j.end_object();
 
   const std::vector<std::vector<std::int32_t>> structures{{kPhantomLeftPutamen}, {kPhantomRightPutamen}};
+  const std::string chord_text =
+      chords == "none" ? std::string() : split_chords_for_output(mesh, structures, parse_chord_sides(chords), j, progress);
   const ModelOutcome r = finish_model(mesh, out_path, structures, max_ids, j, progress);
   const double total = progress.seconds();
   j.key("timings_ms").begin_object();
@@ -87,7 +91,7 @@ int run_phantom(const Args& args) {
   text += "  meshing    CGAL Mesh_3, cell size " + fmt("%.4g", h) + " mm, facet distance " +
           fmt("%.4g", info.criteria.facet_distance) + " mm (about " + std::to_string(po.target_tets) +
           " tets asked)\n";
-  text += r.text;
+  text += chord_text + r.text;
   text += "  time       Mesh_3 " + fmt("%.1f", (info.stats.init_ms + info.stats.refine_ms) / 1000) +
           " s, validate + census " + fmt("%.1f", (r.validate_ms + r.census_ms) / 1000) + " s; total " +
           fmt("%.1f", total) + " s, peak memory " + fmt("%.0f", peak_rss_mib()) + " MB\n";

@@ -11,7 +11,6 @@ add_library(vsdm_mapping
   surface_correction.cpp        # v3/v7: Correction method 2 (constrained vertices along their target)
   surface_distance.cpp          # Table 1: e_d, Eq. (11)
   map_certificate.cpp           # the certificate of a volume map
-  outside_constrained.cpp       # diagnostic: tets outside a structure with four IMS vertices
   vsdm_pipeline.cpp             # v1-v8
   # mSDM surface mapping (section 2, steps m1-m4): vsdm map-surface
   sphere_target.cpp

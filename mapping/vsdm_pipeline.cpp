@@ -10,7 +10,6 @@
 #include "kernel/topology.h"
 #include "kernel/validation.h"
 #include "mapping/preserving_map.h"
-#include "mapping/outside_constrained.h"
 #include "mapping/relaxation.h"
 #include "mapping/sphere_target.h"
 #include "mapping/surface_correction.h"
@@ -150,7 +149,8 @@ class Pipeline {
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void correct(const std::string& name, bool with_inner);
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
-  void v5();
+  void v5(std::size_t attempt);
+  void inner_steps();
   void table();
 
   const TetMesh& model_;
@@ -250,12 +250,14 @@ void Pipeline::align() {
   st.notes.push_back("x -> " + fmt(r_.alignment.scale, 6) + " (x - " + point_text(c) + ") + " +
                      point_text(spec_.outer.centre) + ": the model fills " + fmt(opt_.fill) +
                      " of the outer target");
-  for (std::size_t k = 0; k < r_.outside_constrained.size(); ++k)
-    if (r_.outside_constrained[k] > 0)
-      st.notes.push_back(std::to_string(r_.outside_constrained[k]) + " tets outside structure " +
-                         label_text(spec_.inner[k].labels) + " have all four vertices on its surface: on a convex "
-                         "inner target they are positive only in dents of the mapped surface, and no free vertex can "
-                         "fix them");
+  for (std::size_t k = 0; k < spec_.inner.size(); ++k)
+    if (!r_.chords.outer[k].empty() || r_.chords.four_ims_outside[k] > 0)
+      st.notes.push_back("structure " + label_text(spec_.inner[k].labels) + " has " +
+                         std::to_string(r_.chords.outer[k].size()) + " outer chords and " +
+                         std::to_string(r_.chords.four_ims_outside[k]) +
+                         " tets outside it with all four vertices on its surface: on a convex inner target they are "
+                         "positive only in dents of the mapped surface, and no free vertex can fix the latter "
+                         "(vsdm split-chords removes both; mesh-image and phantom do by default)");
   stage_done(st, t0);
 }
 
@@ -374,11 +376,14 @@ VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<s
   return after;
 }
 
-void Pipeline::v5() {
+void Pipeline::v5(std::size_t attempt) {
   const auto t0 = Clock::now();
   VsdmStage st;
   st.name = "v5";
   st.title = "inner targets and mSDM of each IMS onto its ITS";
+  if (attempt > 0)
+    st.title += " (attempt " + std::to_string(attempt + 1) + ", seeds + " + std::to_string(1000 * attempt) + ")";
+  inner_.clear();
   const std::size_t n = spec_.inner.size();
   std::vector<EllipsoidPose> poses(n);
   std::vector<std::uint8_t> frozen(n, 0);
@@ -421,7 +426,7 @@ void Pipeline::v5() {
   std::vector<std::string> errors(n);
   auto run_one = [&](std::size_t k) {
     try {
-      results[k] = map_surface("v5", subs[k], inner_[k], ct, opt_.seed + 5 + k);
+      results[k] = map_surface("v5", subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt);
     } catch (const std::exception& e) {
       errors[k] = e.what();
     }
@@ -449,6 +454,47 @@ void Pipeline::v5() {
   stage_done(st, t0);
 }
 
+// Steps v5-v7, attempted again from the state after v4 with other mSDM
+// seeds while v7 leaves non-positive tets (a jam of free vertices that
+// Correction method 1 cannot undo one vertex at a time depends on where
+// mSDM put the IMS vertices); the best attempt is kept.
+void Pipeline::inner_steps() {
+  const std::vector<Point3> after_v4 = r_.mapped.points;
+  std::vector<Point3> best_points;
+  std::vector<EllipsoidTarget> best_inner;
+  std::vector<EllipsoidPose> best_poses;
+  std::size_t best = SIZE_MAX, best_attempt = 0;
+  const std::size_t attempts = std::max<std::size_t>(1, opt_.inner_attempts);
+  for (std::size_t a = 0; a < attempts; ++a) {
+    if (a > 0) r_.mapped.points = after_v4;
+    v5(a);
+    relax("v6", constrained_);
+    correct("v7", true);
+    const Census& c = r_.stages.back().census;
+    const std::size_t bad = c.zero + c.negative;
+    if (bad < best) {
+      best = bad;
+      best_attempt = a;
+      if (a + 1 < attempts && bad > 0) {
+        best_points = r_.mapped.points;
+        best_inner = inner_;
+        best_poses = r_.inner_targets;
+      }
+    }
+    if (bad == 0) return;
+  }
+  if (best_attempt + 1 == attempts) return;  // the last attempt is the best: nothing to restore
+  const auto t0 = Clock::now();
+  r_.mapped.points = best_points;
+  inner_ = best_inner;
+  r_.inner_targets = best_poses;
+  VsdmStage st;
+  st.name = "v7";
+  st.title = "the best of " + std::to_string(attempts) + " attempts of v5-v7 kept: attempt " +
+             std::to_string(best_attempt + 1);
+  stage_done(st, t0);
+}
+
 void Pipeline::table() {
   const VsdmStage& last = r_.stages.back();
   r_.table.inverted = last.census.zero + last.census.negative;
@@ -468,7 +514,7 @@ VsdmResult Pipeline::run() {
   topo_ = MeshTopology::build(model_);
   std::vector<std::vector<std::int32_t>> structures;
   for (const InnerTargetSpec& s : spec_.inner) structures.push_back(s.labels);
-  r_.outside_constrained = count_outside_constrained_tets(model_, topo_, structures);
+  r_.chords = find_chords(model_, topo_, structures);
   classes_ = classify_vertices(model_, topo_, structures);
   const std::size_t nv = model_.points.size();
   oms_.assign(nv, 0);
@@ -488,22 +534,18 @@ VsdmResult Pipeline::run() {
   relax("v2", oms_);
   correct("v3", false);
   preserve("v4", oms_);
-  if (!spec_.inner.empty()) {
-    v5();
-    relax("v6", constrained_);
-    correct("v7", true);
-  }
+  if (!spec_.inner.empty()) inner_steps();
   preserve("v8", constrained_);
   table();
   r_.all_positive = r_.stages.back().census.all_positive();
   if (!r_.all_positive) {
     const Census& c = r_.stages.back().census;
     r_.failure = std::to_string(c.zero + c.negative) + " non-positive tets are left after v8 (see the v3/v7 notes)";
-    std::size_t oc = 0;
-    for (const std::size_t n : r_.outside_constrained) oc += n;
+    std::size_t oc = r_.chords.total_outer();
+    for (const std::size_t n : r_.chords.four_ims_outside) oc += n;
     if (oc > 0)
-      r_.failure += "; the model has " + std::to_string(oc) +
-                    " tets outside a structure with four vertices on its surface (see the align notes)";
+      r_.failure += "; the model has outer chords or tets outside a structure with four vertices on its surface "
+                    "(see the align notes): vsdm split-chords removes them";
   }
   return std::move(r_);
 }

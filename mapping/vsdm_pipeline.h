@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "kernel/census.h"
+#include "kernel/chords.h"
 #include "kernel/tet_mesh.h"
 #include "mapping/ellipsoid_target.h"
 #include "mapping/fold_test.h"
@@ -92,6 +93,10 @@ struct VsdmOptions {
   /// Threads: the v5 mSDMs of separate IMSs run concurrently up to this
   /// many (0: hardware concurrency). Results do not depend on it.
   unsigned threads = 1;
+  /// When v7 leaves non-positive tets, v5-v7 run again from the state after
+  /// v4 with other mSDM seeds, up to this many attempts in all; the attempt
+  /// with the fewest non-positive tets is kept (each is in the stage list).
+  std::size_t inner_attempts = 3;
   MsdmOptions msdm;                  ///< v1 and v5 (seed and on_stage are set per call)
   /// Progress: step name ("v1", ...), fraction of the step done (0..1, or
   /// -1 when unknown), a short text.
@@ -127,9 +132,9 @@ struct Table1 {
 
 struct VsdmResult {
   TetMesh mapped;                    ///< target coordinates
-  /// Per structure: tets outside it with four vertices on its surface
-  /// (mapping/outside_constrained.h), the likeliest to stay non-positive.
-  std::vector<std::size_t> outside_constrained;
+  /// The model's chords and tets with four IMS vertices, per structure
+  /// (kernel/chords.h): outer ones are the likeliest to stay non-positive.
+  Chords chords;
   Alignment alignment;
   std::vector<EllipsoidPose> inner_targets;  ///< as used (target coordinates)
   std::vector<std::string> placement_notes;

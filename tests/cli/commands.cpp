@@ -15,6 +15,7 @@
 #include "io/file_util.h"
 #include "io/mesh_io.h"
 #include "io/sha256.h"
+#include "kernel/chords.h"
 #include "kernel/cube_mesh.h"
 #include "kernel/topology.h"
 
@@ -52,7 +53,7 @@ TEST_CASE("vsdm demo maps the phantom and certifies the map", "[cli]") {
   CHECK(r.status == 0);
   CHECK(r.output.find("demo passed") != std::string::npos);
   CHECK(r.output.find("Table 1") != std::string::npos);
-  CHECK(r.output.find("verdict    CERTIFIED: all 4858 tets") != std::string::npos);
+  CHECK(r.output.find("verdict    CERTIFIED: all 5319 tets") != std::string::npos);
 }
 
 TEST_CASE("check certifies a clean mesh and writes the JSON report", "[cli]") {
@@ -318,4 +319,80 @@ TEST_CASE("map-surface certifies a cube's boundary on a sphere and refuses bad t
   CHECK(r.status != 0);
   CHECK(r.output.find("bad.json:2") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "o2.off"));
+}
+
+TEST_CASE("phantom splits chords by default, and split-chords does the same to an unsplit one", "[cli][chords]") {
+  TempDir d;
+  const Run raw = run("phantom " + (d / "raw.mesh") + " --chords none");
+  REQUIRE(raw.status == 0);
+  CHECK(raw.output.find("chords     ") == std::string::npos);
+  const Run def = run("phantom " + (d / "def.mesh") + " --report " + (d / "def.json"));
+  REQUIRE(def.status == 0);
+  CHECK(def.output.find("after the splits: 0 outer chords (0 tets outside with four IMS vertices), 0 inner (0 "
+                        "inside)") != std::string::npos);
+  const std::vector<std::vector<std::int32_t>> structures{{12}, {51}};
+  const vsdm::TetMesh m0 = vsdm::read_mesh(d / "raw.mesh");
+  const vsdm::TetMesh m1 = vsdm::read_mesh(d / "def.mesh");
+  const vsdm::Chords c0 = vsdm::find_chords(m0, vsdm::MeshTopology::build(m0), structures);
+  const vsdm::Chords c1 = vsdm::find_chords(m1, vsdm::MeshTopology::build(m1), structures);
+  // Mesh_3's phantom has both kinds; the file written has none, and the
+  // report says how many there were.
+  CHECK(c0.total_outer() > 0);
+  CHECK(c0.total_inner() > 0);
+  CHECK(c1.total_outer() == 0);
+  CHECK(c1.total_inner() == 0);
+  CHECK(c1.four_ims_outside == std::vector<std::size_t>{0, 0});
+  CHECK(c1.four_ims_inside == std::vector<std::size_t>{0, 0});
+  const std::string json = vsdm::read_file(d / "def.json");
+  CHECK(json_int(json, "outer_chords") == static_cast<long long>(c0.outer[0].size()));
+  CHECK(json_int(json, "inner_chords") == static_cast<long long>(c0.inner[0].size()));
+  // The old vertices keep their positions and ids.
+  REQUIRE(m1.points.size() > m0.points.size());
+  CHECK(std::equal(m0.points.begin(), m0.points.end(), m1.points.begin()));
+
+  // split-chords on the unsplit phantom writes the same bytes.
+  const Run s = run("split-chords " + (d / "raw.mesh") + " " + (d / "split.mesh") + " --inner 12 --inner 51 --report " +
+                    (d / "split.json"));
+  INFO(s.output);
+  CHECK(s.status == 0);
+  CHECK(s.output.find("verdict    MAPPABLE") != std::string::npos);
+  CHECK(vsdm::read_file(d / "split.mesh") == vsdm::read_file(d / "def.mesh"));
+  CHECK(json_int(vsdm::read_file(d / "split.json"), "exit_code") == 0);
+  // --chords outer leaves the inner chords.
+  REQUIRE(run("split-chords " + (d / "raw.mesh") + " " + (d / "outer.mesh") + " --inner 12 --inner 51 --chords outer --quiet")
+              .status == 0);
+  const vsdm::TetMesh mo = vsdm::read_mesh(d / "outer.mesh");
+  const vsdm::Chords co = vsdm::find_chords(mo, vsdm::MeshTopology::build(mo), structures);
+  CHECK(co.total_outer() == 0);
+  CHECK(co.inner == c0.inner);
+}
+
+TEST_CASE("split-chords refuses bad input with clear errors", "[cli][chords]") {
+  TempDir d;
+  REQUIRE(run("phantom " + (d / "p.mesh") + " --chords none --quiet").status == 0);
+  const std::string in = d / "p.mesh";
+  const Run no_inner = run("split-chords " + in + " " + (d / "o.mesh"));
+  CHECK(no_inner.status == 2);
+  CHECK(no_inner.output.find("needs --inner LABELS") != std::string::npos);
+  const Run over = run("split-chords " + in + " " + in + " --inner 12");
+  CHECK(over.status == 2);
+  CHECK(over.output.find("would overwrite the input") != std::string::npos);
+  const Run sides = run("split-chords " + in + " " + (d / "o.mesh") + " --inner 12 --chords some");
+  CHECK(sides.status == 2);
+  CHECK(sides.output.find("--chords expects both, outer or none, found 'some'") != std::string::npos);
+  const Run missing = run("split-chords " + in + " " + (d / "o.mesh") + " --inner 13");
+  CHECK(missing.status == 3);
+  CHECK(missing.output.find("no tet of " + in + " has label 13 (labels present: 1, 12, 51)") != std::string::npos);
+  write(d / "bad.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n2\n0 0 0 0\n");
+  const Run unreadable = run("split-chords " + (d / "bad.mesh") + " " + (d / "o.mesh") + " --inner 12");
+  CHECK(unreadable.status == 4);
+  CHECK(unreadable.output.find("bad.mesh:") != std::string::npos);
+  // An inverted tet: the splits need a positive mesh.
+  vsdm::TetMesh m = vsdm::read_mesh(in);
+  std::swap(m.points[m.tets[0][0]], m.points[m.tets[0][1]]);
+  vsdm::write_mesh(d / "inv.mesh", m);
+  const Run inv = run("split-chords " + (d / "inv.mesh") + " " + (d / "o.mesh") + " --inner 12");
+  CHECK(inv.status == 3);
+  CHECK(inv.output.find("run vsdm untangle first") != std::string::npos);
+  CHECK(!fs::exists(d / "o.mesh"));
 }

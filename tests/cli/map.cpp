@@ -98,13 +98,14 @@ TEST_CASE("vsdm map certifies the default phantom with two automatic inner targe
   CHECK(run("check " + (d / "m.mesh") + " --quiet").status == 0);
   const std::string rep = vsdm::read_file(d / "r.json");
   CHECK(json_number(rep, "it_after_v8") == 0);
-  // Baselines recorded on this phantom (seed 1, 12 sweeps): r_angle 81.0 %,
-  // r_vol 81.9 % after v8, e_d 0.20 and 0.22 mm. The paper: 78.1 % and 75.7 %.
+  // Baselines recorded on this phantom (seed 1, 12 sweeps, chords split):
+  // r_angle 80.8 %, r_vol 81.1 % after v8, e_d 0.23 and 0.25 mm. The paper:
+  // 78.1 % and 75.7 %.
   const double ra = after_v8(rep, "r_angle_percent"), rv = after_v8(rep, "r_vol_percent");
   CHECK(ra >= 78.1);
   CHECK(rv >= 75.7);
-  CHECK(ra == Approx(81.0).margin(3.0));
-  CHECK(rv == Approx(81.9).margin(3.0));
+  CHECK(ra == Approx(80.8).margin(3.0));
+  CHECK(rv == Approx(81.1).margin(3.0));
   const std::vector<double> ed = json_numbers_of(rep, "e_d");
   REQUIRE(ed.size() == 2);
   for (const double e : ed) {

@@ -11,7 +11,7 @@
 #include "kernel/cube_mesh.h"
 #include "kernel/topology.h"
 #include "mapping/map_certificate.h"
-#include "mapping/outside_constrained.h"
+#include "kernel/chords.h"
 #include "mapping/sphere_target.h"
 #include "mapping/vsdm_pipeline.h"
 
@@ -239,10 +239,70 @@ TEST_CASE("outside tets with four vertices on a structure's surface are counted"
     return n;
   };
   const TetMesh convex = block_model(6, {{2, 3, 2, 3, 2, 3, 12}});
-  CHECK(count_outside_constrained_tets(convex, MeshTopology::build(convex), {{12}}) == std::vector<std::size_t>{0});
+  CHECK(vsdm::find_chords(convex, MeshTopology::build(convex), {{12}}).four_ims_outside == std::vector<std::size_t>{0});
   CHECK(direct(convex) == 0);
   const TetMesh c = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
-  const std::vector<std::size_t> n = count_outside_constrained_tets(c, MeshTopology::build(c), {{12}});
+  const std::vector<std::size_t> n = vsdm::find_chords(c, MeshTopology::build(c), {{12}}).four_ims_outside;
   CHECK(n[0] >= 24);  // at least the 6 tets of each of the 4 gap cells
   CHECK(n[0] == direct(c));
+}
+
+TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the best attempt is kept",
+          "[vsdm_pipeline]") {
+  // The C-shaped structure: tets in its gap have four IMS vertices, so v7
+  // cannot repair them all and every attempt runs.
+  const TetMesh model = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
+  const VolumeTargetSpec spec = unit_ball({{12}});
+  VsdmOptions o = quick_options();
+  o.inner_attempts = 3;
+  std::vector<std::string> names;
+  std::vector<std::size_t> bad;
+  std::vector<std::vector<Point3>> points;
+  o.on_stage = [&](const VsdmStage& st, const TetMesh& m) {
+    names.push_back(st.name);
+    bad.push_back(st.census.zero + st.census.negative);
+    points.push_back(m.points);
+    // The census of the stage is the census of what it left.
+    const vsdm::Census c = vsdm::exact_census(m);
+    CHECK(c.zero + c.negative == bad.back());
+  };
+  const VsdmResult r = run_vsdm(model, spec, o);
+  std::vector<std::size_t> v5, v7;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == "v5") v5.push_back(i);
+    if (names[i] == "v7") v7.push_back(i);
+  }
+  REQUIRE(!v7.empty());
+  REQUIRE(bad[v7[0]] > 0);  // the first attempt fails here, or this test tests nothing
+  // Three attempts unless one certified; each starts from the state after v4.
+  const std::size_t i4 = static_cast<std::size_t>(std::find(names.begin(), names.end(), "v4") - names.begin());
+  std::size_t best = SIZE_MAX;
+  for (std::size_t a = 0; a < v5.size(); ++a) {
+    best = std::min(best, bad[v7[a]]);
+    CHECK(names[v5[a] + 1] == "v6");
+    CHECK(names[v5[a] + 2] == "v7");
+  }
+  CHECK((v5.size() == 3 || bad[v7[v5.size() - 1]] == 0));
+  CHECK(v5.size() >= 2);
+  // Attempts differ (other mSDM seeds) but start alike: the PCA targets
+  // after v4 are the same.
+  CHECK(points[v5[0]] != points[v5[1]]);
+  // What v8 starts from is the best attempt's v7 (restored when an earlier
+  // attempt was better: then a last "v7" entry holds it).
+  const std::size_t i8 = names.size() - 1;
+  REQUIRE(names[i8] == "v8");
+  CHECK(names[i8 - 1] == "v7");
+  CHECK(bad[i8 - 1] == best);
+  bool from_an_attempt = false;
+  for (std::size_t a = 0; a < v5.size(); ++a) from_an_attempt |= points[v7[a]] == points[i8 - 1] && bad[v7[a]] == best;
+  CHECK(from_an_attempt);
+  CHECK(i4 < v5[0]);
+  CHECK(!r.all_positive);  // and it says so
+  // One attempt: one v5.
+  VsdmOptions one = quick_options();
+  one.inner_attempts = 1;
+  std::size_t n5 = 0;
+  one.on_stage = [&](const VsdmStage& st, const TetMesh&) { n5 += st.name == "v5"; };
+  run_vsdm(model, spec, one);
+  CHECK(n5 == 1);
 }
