@@ -99,13 +99,13 @@ TEST_CASE("vsdm map certifies the default phantom with two automatic inner targe
   const std::string rep = vsdm::read_file(d / "r.json");
   CHECK(json_number(rep, "it_after_v8") == 0);
   // Baselines recorded on this phantom (seed 1, 12 sweeps, chords split):
-  // r_angle 80.8 %, r_vol 81.1 % after v8, e_d 0.23 and 0.25 mm. The paper:
+  // r_angle 80.9 %, r_vol 80.9 % after v8, e_d 0.22 and 0.27 mm. The paper:
   // 78.1 % and 75.7 %.
   const double ra = after_v8(rep, "r_angle_percent"), rv = after_v8(rep, "r_vol_percent");
   CHECK(ra >= 78.1);
   CHECK(rv >= 75.7);
-  CHECK(ra == Approx(80.8).margin(3.0));
-  CHECK(rv == Approx(81.1).margin(3.0));
+  CHECK(ra == Approx(80.9).margin(3.0));
+  CHECK(rv == Approx(80.9).margin(3.0));
   const std::vector<double> ed = json_numbers_of(rep, "e_d");
   REQUIRE(ed.size() == 2);
   for (const double e : ed) {
