@@ -15,3 +15,7 @@ target_link_libraries(bench_link_kernel PRIVATE vsdm_io vsdm_kernel)
 
 add_executable(bench_msdm bench_msdm.cpp)
 target_link_libraries(bench_msdm PRIVATE vsdm_mapping)
+
+# vSDM end to end on the phantom (issue 6's paper-scale target).
+add_executable(bench_vsdm bench_vsdm.cpp)
+target_link_libraries(bench_vsdm PRIVATE vsdm_mapping vsdm_mesher)
