@@ -297,7 +297,12 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   for (std::size_t a = 0; a < v5.size(); ++a) from_an_attempt |= points[v7[a]] == points[i8 - 1] && bad[v7[a]] == best;
   CHECK(from_an_attempt);
   CHECK(i4 < v5[0]);
-  CHECK(!r.all_positive);  // and it says so
+  CHECK(!r.all_positive);  // and it says so, naming the tool that removes the cause
+  CHECK(r.chords.four_ims_outside[0] >= 24);
+  CHECK(r.failure.find("vsdm split-chords removes them") != std::string::npos);
+  bool noted = false;
+  for (const std::string& n : r.stages.front().notes) noted |= n.find("vsdm split-chords") != std::string::npos;
+  CHECK(noted);
   // One attempt: one v5.
   VsdmOptions one = quick_options();
   one.inner_attempts = 1;
