@@ -45,6 +45,10 @@ vsdm_add_fuzzer(fuzz_gmsh vsdm_io)
 vsdm_add_fuzzer(fuzz_tetgen vsdm_io)
 # The exact census against a GMP rational oracle.
 vsdm_add_fuzzer(fuzz_census vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# Chords of internal structures and their splits, against a brute-force
+# count and a GMP rational orientation of every new tet.
+vsdm_add_fuzzer(fuzz_chords vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+target_include_directories(fuzz_chords PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
 # Kernel regions of link polyhedra against a rational vertex-enumeration oracle.
 vsdm_add_fuzzer(fuzz_link_kernel vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_include_directories(fuzz_link_kernel PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
