@@ -168,6 +168,10 @@ void surface_lines(const SurfaceCertificate& c, const std::string& what, const s
 SeparatingPlane separate_from_ellipsoid(const std::vector<Point3>& points, const EllipsoidTarget& e) {
   SeparatingPlane plane;
   if (points.empty()) return plane;
+  // A non-finite point separates from nothing (std::min and std::max below
+  // would skip a NaN, and the answer would depend on the order).
+  for (const Point3& p : points)
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) return plane;
   const Point3& c = e.centre();
   const auto& a = e.axes();
   const Matrix3& r = e.rotation();
@@ -302,9 +306,17 @@ VolumeMapCertificate certify_volume_map(const TetMesh& mapped, const MeshTopolog
                                         const std::vector<InnerStructure>& inner, double relative_tolerance) {
   if (topo.num_vertices() != mapped.points.size() || topo.num_tets() != mapped.tets.size())
     throw std::invalid_argument("certify_volume_map: the topology was not built on this mesh");
-  for (std::size_t i = 0; i < inner.size(); ++i)
+  for (std::size_t i = 0; i < inner.size(); ++i) {
     if (inner[i].target == nullptr)
       throw std::invalid_argument("certify_volume_map: inner structure " + std::to_string(i) + " has no target");
+    // The ids first, whatever the coordinates (the header's contract).
+    for (const Triangle& t : inner[i].triangles)
+      for (const std::int32_t v : t)
+        if (v < 0 || static_cast<std::size_t>(v) >= mapped.points.size())
+          throw std::invalid_argument("certify_volume_map: inner structure " + std::to_string(i) + " has vertex " +
+                                      std::to_string(v) + ", out of range [0, " +
+                                      std::to_string(mapped.points.size()) + ")");
+  }
   VolumeMapCertificate cert;
   for (std::size_t v = 0; v < mapped.points.size(); ++v)
     for (const double x : mapped.points[v])

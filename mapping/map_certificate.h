@@ -71,7 +71,7 @@ struct SeparatingPlane {
 /// the ellipsoid's centre, its image in the ellipsoid's metric, and the
 /// nearest point of the hull to the centre in the frame where the ellipsoid
 /// is the unit ball (Gilbert's algorithm, a few dozen steps); the one with
-/// the widest gap is kept. It is accepted when its gap exceeds the margin,
+/// the widest gap is kept. A non-finite point: not found. It is accepted when its gap exceeds the margin,
 /// which covers the rounding of n.x and of the support function
 /// h(n) = n.c + |diag(axes) R^{-1} n| (R^{-1} = R^T up to the rotation's
 /// measured departure from orthonormality, which the margin also covers).

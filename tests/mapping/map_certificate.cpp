@@ -436,6 +436,9 @@ TEST_CASE("a non-finite coordinate and bad structures", "[map_certificate]") {
   inner = ball.structures();
   inner[0].triangles[3][1] = static_cast<std::int32_t>(ball.mesh.points.size());
   CHECK_THROWS_AS(certify_volume_map(ball.mesh, ball.topo, ball.outer, inner), std::invalid_argument);
+  // Bad ids are refused even when a coordinate is not finite (found by
+  // fuzz_map_certificate: the early return on the NaN skipped the check).
+  CHECK_THROWS_AS(certify_volume_map(bad, ball.topo, ball.outer, inner), std::invalid_argument);
   // No inner structure: the outer checks alone.
   CHECK(certify_volume_map(ball.mesh, ball.topo, ball.outer, {}).certified());
 }
@@ -504,4 +507,15 @@ TEST_CASE("separating planes against sampled ellipsoids", "[map_certificate]") {
     CHECK_FALSE(separate_from_ellipsoid(around, e).found);
     CHECK_FALSE(separate_from_ellipsoid({}, e).found);
   }
+}
+
+TEST_CASE("a non-finite point separates from nothing, in any order", "[map_certificate]") {
+  // Found by fuzz_map_certificate: a NaN point was skipped by min/max, so
+  // the answer depended on where it stood in the list.
+  const EllipsoidTarget unit({0, 0, 0}, {1, 1, 1}, rotation({0, 0, 1}, 0.0));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK(separate_from_ellipsoid({{3, 0, 0}, {3, 0.1, 0}}, unit).found);
+  CHECK_FALSE(separate_from_ellipsoid({{3, 0, 0}, {3, 0.1, 0}, {nan, 0, 0}}, unit).found);
+  CHECK_FALSE(separate_from_ellipsoid({{nan, 0, 0}, {3, 0, 0}, {3, 0.1, 0}}, unit).found);
+  CHECK_FALSE(separate_from_ellipsoid({{3, 0, 0}, {3, HUGE_VAL, 0}}, unit).found);
 }
