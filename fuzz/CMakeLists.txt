@@ -61,3 +61,6 @@ target_include_directories(fuzz_surface_predicates PRIVATE ${PROJECT_SOURCE_DIR}
 # The target-volume description of vsdm map (cli/target_input.cpp).
 vsdm_add_fuzzer(fuzz_target_volume vsdm_mapping vsdm_io)
 target_sources(fuzz_target_volume PRIVATE ${PROJECT_SOURCE_DIR}/cli/target_input.cpp)
+# The certificate of a volume map (mapping/map_certificate.h) against GMP rationals.
+vsdm_add_fuzzer(fuzz_map_certificate vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+target_include_directories(fuzz_map_certificate PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
