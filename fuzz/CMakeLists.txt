@@ -64,3 +64,6 @@ target_sources(fuzz_target_volume PRIVATE ${PROJECT_SOURCE_DIR}/cli/target_input
 # The certificate of a volume map (mapping/map_certificate.h) against GMP rationals.
 vsdm_add_fuzzer(fuzz_map_certificate vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_include_directories(fuzz_map_certificate PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
+# Correction methods 1 and 2 (mapping/surface_correction.h) against GMP rationals.
+vsdm_add_fuzzer(fuzz_surface_correction vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+target_include_directories(fuzz_surface_correction PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
