@@ -255,15 +255,7 @@ class Corrector {
     return true;
   }
 
-  // The smallest binary64 signed volume of v's ball (a tie-breaker only).
-  double min_volume(std::int32_t v) const {
-    double m = INFINITY;
-    for (std::int32_t t : topo_.one_ball(v)) {
-      const Tet& k = mesh_.tets[t];
-      m = std::min(m, signed_volume_approx(mesh_.points[k[0]], mesh_.points[k[1]], mesh_.points[k[2]], mesh_.points[k[3]]));
-    }
-    return m;
-  }
+  double min_volume(std::int32_t v) const { return min_ball_volume_approx(mesh_, topo_, v); }
 
   // The least-violating position (see round()), as in Freitag and
   // Plassmann's LP untangling: accepted when it leaves fewer non-positive
@@ -346,6 +338,15 @@ class Corrector {
 };
 
 }  // namespace
+
+double min_ball_volume_approx(const TetMesh& mesh, const MeshTopology& topo, std::int32_t v) {
+  double m = INFINITY;
+  for (const std::int32_t t : topo.one_ball(v)) {
+    const Tet& k = mesh.tets[t];
+    m = std::min(m, signed_volume_approx(mesh.points[k[0]], mesh.points[k[1]], mesh.points[k[2]], mesh.points[k[3]]));
+  }
+  return m;
+}
 
 std::vector<StuckCluster> stuck_clusters(const TetMesh& mesh, const MeshTopology& topo,
                                          const std::vector<std::int32_t>& bad_tets,

@@ -79,6 +79,10 @@ struct CorrectionReport {
   bool success() const { return after.all_positive(); }
 };
 
+/// The smallest binary64 signed volume of the tets of v's 1-ball: the
+/// tie-breaker of both correction methods (approximate; never a decision).
+double min_ball_volume_approx(const TetMesh& mesh, const MeshTopology& topo, std::int32_t v);
+
 /// Groups non-positive tets (ascending ids) into clusters sharing a vertex,
 /// and counts per cluster its free vertices (is_free), its tets with no
 /// free vertex, and the kernel outcome of each of its movable vertices

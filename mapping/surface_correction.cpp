@@ -207,14 +207,7 @@ class SurfaceCorrector {
     for (std::int32_t k : topo_.one_ball(v)) bad_[k] = tet_orientation(mesh_, static_cast<std::size_t>(k)) != Sign::Positive;
   }
 
-  double min_volume(std::int32_t v) const {
-    double m = INFINITY;
-    for (std::int32_t t : topo_.one_ball(v)) {
-      const Tet& k = mesh_.tets[t];
-      m = std::min(m, signed_volume_approx(mesh_.points[k[0]], mesh_.points[k[1]], mesh_.points[k[2]], mesh_.points[k[3]]));
-    }
-    return m;
-  }
+  double min_volume(std::int32_t v) const { return min_ball_volume_approx(mesh_, topo_, v); }
 
   double negative_volume(std::int32_t v) const {
     double n = 0;
