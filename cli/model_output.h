@@ -58,6 +58,9 @@ int emit_model_report(const char* command, const std::string& text, const ModelO
 
 /// --chords both|outer (UsageError otherwise; "none" is the caller's).
 ChordSides parse_chord_sides(const std::string& s);
+/// --chords of mesh-image and phantom: both (the default), outer, or none
+/// (nullopt: no splits).
+std::optional<ChordSides> parse_chords_option(const std::optional<std::string>& value);
 
 /// Splits the chords of the structures (kernel/chords.h) before a
 /// mesh is written: the report lines ("  chords     ...") and a "chords"

@@ -28,6 +28,11 @@ ChordSides parse_chord_sides(const std::string& s) {
   throw UsageError{"--chords expects both, outer or none, found '" + s + "'"};
 }
 
+std::optional<ChordSides> parse_chords_option(const std::optional<std::string>& value) {
+  if (value && *value == "none") return std::nullopt;
+  return parse_chord_sides(value.value_or("both"));
+}
+
 std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
                                     ChordSides sides, JsonWriter& j, const Progress& progress) {
   const char* which = sides == ChordSides::Both ? "inner and outer" : "outer";
