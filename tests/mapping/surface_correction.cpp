@@ -149,6 +149,13 @@ vsdm::Matrix3 rotation(Point3 u, double th) {
 
 // Moves every boundary vertex of an n = 8 ball by up to `share` of a cell
 // along each axis, then back onto the sphere (seeded).
+// Every free vertex fixed: only surface moves can help.
+std::vector<std::uint8_t> free_vertices_fixed(const BallMesh& b) {
+  std::vector<std::uint8_t> fixed(b.mesh.points.size(), 0);
+  for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = b.surface_of[v] < 0;
+  return fixed;
+}
+
 void jitter_on_sphere(BallMesh& b, const vsdm::SphereTarget& s, double share, std::uint64_t seed) {
   vsdm::Rng rng(seed);
   const double h = 2.0 * s.radius() / 8;
@@ -330,8 +337,7 @@ TEST_CASE("heavily jittered sphere maps need link vertices to make room", "[surf
     jitter_on_sphere(b, s, 0.4, seed);
     REQUIRE(oracle_non_positive(b.mesh) > 50);
     const std::vector<std::uint8_t> folded_before = oracle_folded(b.mesh.points, b.boundary, s.centre());
-    std::vector<std::uint8_t> fixed(b.mesh.points.size(), 0);
-    for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = b.surface_of[v] < 0;
+    const std::vector<std::uint8_t> fixed = free_vertices_fixed(b);
     const TetMesh input = b.mesh;
     const vsdm::MeshTopology topo = vsdm::MeshTopology::build(b.mesh);
     vsdm::SurfaceCorrectionOptions opt;
@@ -363,8 +369,7 @@ TEST_CASE("a validator that refuses everything leaves the mesh bit-identical", "
   const std::size_t bad = oracle_non_positive(b.mesh);
   REQUIRE(bad > 0);
   // Free vertices fixed too: only surface moves could help.
-  std::vector<std::uint8_t> fixed(b.mesh.points.size(), 0);
-  for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = b.surface_of[v] < 0;
+  const std::vector<std::uint8_t> fixed = free_vertices_fixed(b);
   const TetMesh input = b.mesh;
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(b.mesh);
   vsdm::SurfaceCorrectionOptions opt;
@@ -558,8 +563,7 @@ TEST_CASE("a constrained vertex on surfaces of two targets never moves", "[surfa
   for (const vsdm::Triangle& f : rest)
     for (std::int32_t w : f) ring_vertex_on_rest |= shared[w] && w != v;
   REQUIRE(ring_vertex_on_rest);
-  std::vector<std::uint8_t> fixed(b.mesh.points.size(), 0);
-  for (std::size_t w = 0; w < fixed.size(); ++w) fixed[w] = b.surface_of[w] < 0;
+  const std::vector<std::uint8_t> fixed = free_vertices_fixed(b);
   const TetMesh input = b.mesh;
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(b.mesh);
   vsdm::SurfaceCorrectionOptions opt;
@@ -699,8 +703,7 @@ TEST_CASE("descent steps along the surface repair what single moves cannot", "[s
       BallMesh b = sphere_ball(8, s);
       jitter_on_sphere(b, s, 0.6, seed);
       const std::vector<std::uint8_t> folded_before = oracle_folded(b.mesh.points, b.boundary, s.centre());
-      std::vector<std::uint8_t> fixed(b.mesh.points.size(), 0);
-      for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = b.surface_of[v] < 0;
+      const std::vector<std::uint8_t> fixed = free_vertices_fixed(b);
       const vsdm::MeshTopology topo = vsdm::MeshTopology::build(b.mesh);
       vsdm::SurfaceCorrectionOptions opt;
       opt.surface_of = b.surface_of;
