@@ -18,4 +18,4 @@ target_link_libraries(bench_msdm PRIVATE vsdm_mapping)
 
 # vSDM end to end on the phantom (issue 6's paper-scale target).
 add_executable(bench_vsdm bench_vsdm.cpp)
-target_link_libraries(bench_vsdm PRIVATE vsdm_mapping vsdm_mesher)
+target_link_libraries(bench_vsdm PRIVATE vsdm_mapping vsdm_organ)

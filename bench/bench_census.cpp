@@ -1,4 +1,4 @@
-// Times the exact census (kernel/census.h) on a jittered cube mesh of about a
+// Times the exact census (kernel/exact/census.h) on a jittered cube mesh of about a
 // million tets: best of 5 runs, one thread. The jitter makes some tets invert,
 // so the census also fills its list of offending ids.
 //
@@ -15,8 +15,8 @@
 #include <exception>
 #include <string>
 
-#include "kernel/census.h"
-#include "kernel/cube_mesh.h"
+#include "kernel/exact/census.h"
+#include "kernel/generate/cube_mesh.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Times vsdm::read_mesh (io/mesh_io.h) on a jittered cube mesh of about a
+// Times vsdm::read_mesh (io/mesh/mesh_io.h) on a jittered cube mesh of about a
 // million tets written as MEDIT .mesh, VTK legacy .vtk and Gmsh 2.2 .msh:
 // best of 3 reads each, from a file in a temporary folder. Every read is
 // compared with the written mesh (points bitwise, tets, labels), so a fast
@@ -20,12 +20,12 @@
 #include <filesystem>
 #include <string>
 
-#include "io/file_util.h"
-#include "io/gmsh_writer.h"
-#include "io/medit_writer.h"
-#include "io/mesh_io.h"
-#include "io/vtk_legacy_writer.h"
-#include "kernel/cube_mesh.h"
+#include "io/common/file_util.h"
+#include "io/mesh/gmsh_writer.h"
+#include "io/mesh/medit_writer.h"
+#include "io/mesh/mesh_io.h"
+#include "io/mesh/vtk_legacy_writer.h"
+#include "kernel/generate/cube_mesh.h"
 
 namespace {
 

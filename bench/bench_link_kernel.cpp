@@ -1,4 +1,4 @@
-// Star-shapedness and a kernel point per vertex (kernel/link_kernel.h), on
+// Star-shapedness and a kernel point per vertex (kernel/link/link_kernel.h), on
 // the links of the interior vertices of a mesh: microseconds per vertex for
 // the fast path (kernel polytope in binary64 + exact check of its centroid)
 // and for the exact fallback (the exact LP), and how often the fallback ran.
@@ -11,12 +11,12 @@
 #include <cstring>
 #include <string>
 
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "kernel/cube_mesh.h"
-#include "kernel/exact_lp.h"
-#include "kernel/link_kernel.h"
-#include "kernel/topology.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/link/exact_lp.h"
+#include "kernel/link/link_kernel.h"
+#include "kernel/mesh/topology.h"
 
 int main(int argc, char** argv) {
   vsdm::TetMesh m;

@@ -1,4 +1,4 @@
-// Times mSDM (mapping/msdm.h, steps m1-m4) and the final certificate on a
+// Times mSDM (mapping/surface/msdm.h, steps m1-m4) and the final certificate on a
 // generated genus-0 surface of paper scale: the surface of a cube split into
 // n x n quads per side (6 n^2 + 2 vertices; n = 96 gives 55,298), pushed onto
 // the unit sphere, made bumpy, stretched and bent into a C (not star-shaped
@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "mapping/ellipsoid_target.h"
-#include "mapping/msdm.h"
-#include "mapping/sphere_target.h"
-#include "mapping/surface_certificate.h"
+#include "mapping/target/ellipsoid_target.h"
+#include "mapping/surface/msdm.h"
+#include "mapping/target/sphere_target.h"
+#include "mapping/certificate/surface_certificate.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Untangling throughput: a Kuhn cube whose interior vertices are jittered
 // until several percent of its tets are inverted, boundary fixed, then
-// Correction method 1 (mapping/correction.h). Reports the inverted share
+// Correction method 1 (mapping/volume/correction.h). Reports the inverted share
 // before, the time, rounds, moves, kernel statistics and the result.
 //
 //   bench_untangle [n [jitter [seed]]]     default 26 0.7 1 (105,456 tets)
@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "kernel/census.h"
-#include "kernel/cube_mesh.h"
-#include "kernel/topology.h"
-#include "mapping/correction.h"
+#include "kernel/exact/census.h"
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/topology.h"
+#include "mapping/volume/correction.h"
 
 int main(int argc, char** argv) {
   vsdm::CubeMeshOptions o;

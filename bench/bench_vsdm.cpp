@@ -1,6 +1,6 @@
-// Times vSDM (mapping/vsdm_pipeline.h, steps v1-v8) end to end on the
+// Times vSDM (mapping/pipeline/vsdm_pipeline.h, steps v1-v8) end to end on the
 // built-in phantom as `vsdm phantom` writes it (Mesh_3, then the chord
-// splits of kernel/chords.h), mapped onto the unit sphere holding two
+// splits of kernel/repair/chords.h), mapped onto the unit sphere holding two
 // automatic ellipsoids: the seconds and the exact census after every step,
 // the paper's Table 1, the whole time and the peak memory. The issue's
 // target at paper scale (about 150k vertices, 900k tets) is 5 minutes and
@@ -17,9 +17,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "io/phantom.h"
-#include "kernel/chords.h"
-#include "mapping/vsdm_pipeline.h"
+#include "io/organ/phantom.h"
+#include "kernel/repair/chords.h"
+#include "mapping/pipeline/vsdm_pipeline.h"
 
 namespace {
 

@@ -17,4 +17,4 @@ add_executable(vsdm
   split_chords_command.cpp  # outer chords (issue 6)
 )
 target_include_directories(vsdm PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(vsdm PRIVATE vsdm_mesher vsdm_mapping vsdm_io vsdm_kernel)
+target_link_libraries(vsdm PRIVATE vsdm_organ vsdm_mapping vsdm_io vsdm_kernel)

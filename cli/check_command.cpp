@@ -6,12 +6,12 @@
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "cli/report.h"
-#include "io/file_util.h"
-#include "io/json_writer.h"
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "kernel/census.h"
-#include "kernel/validation.h"
+#include "io/common/file_util.h"
+#include "io/json/json_writer.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "kernel/exact/census.h"
+#include "kernel/mesh/validation.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {

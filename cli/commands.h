@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "kernel/census.h"
+#include "kernel/exact/census.h"
 
 namespace vsdm::cli {
 

@@ -4,12 +4,12 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
-#include "io/file_util.h"
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "kernel/census.h"
-#include "kernel/reorient.h"
-#include "kernel/validation.h"
+#include "io/common/file_util.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "kernel/exact/census.h"
+#include "kernel/repair/reorient.h"
+#include "kernel/mesh/validation.h"
 
 namespace vsdm::cli {
 int run_convert(const Args& args) {

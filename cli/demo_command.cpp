@@ -12,7 +12,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
-#include "io/file_util.h"
+#include "io/common/file_util.h"
 
 namespace vsdm::cli {
 

@@ -4,9 +4,9 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "kernel/cube_mesh.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "kernel/generate/cube_mesh.h"
 
 namespace vsdm::cli {
 

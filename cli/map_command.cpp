@@ -1,6 +1,6 @@
 // vsdm map: the vSDM pipeline (section 3 of the paper, steps v1-v8) from a
 // labelled tet mesh onto a target volume; the output is written, read back
-// and certified (mapping/map_certificate.h): the certificate is about the
+// and certified (mapping/certificate/map_certificate.h): the certificate is about the
 // file.
 #include <chrono>
 #include <cmath>
@@ -14,14 +14,14 @@
 #include "cli/options.h"
 #include "cli/report.h"
 #include "cli/target_input.h"
-#include "io/double_format.h"
-#include "io/file_util.h"
-#include "io/json_writer.h"
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "kernel/topology.h"
-#include "mapping/map_certificate.h"
-#include "mapping/vsdm_pipeline.h"
+#include "io/common/double_format.h"
+#include "io/common/file_util.h"
+#include "io/json/json_writer.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "kernel/mesh/topology.h"
+#include "mapping/certificate/map_certificate.h"
+#include "mapping/pipeline/vsdm_pipeline.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {

@@ -4,7 +4,7 @@
 
 #include "cli/report.h"
 #include "cli/target_input.h"
-#include "io/json_writer.h"
+#include "io/json/json_writer.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {
@@ -175,7 +175,7 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("inner_attempts").value(static_cast<std::uint64_t>(run.options.inner_attempts));
   j.key("threads").value(static_cast<std::uint64_t>(run.options.threads));
   j.end_object();
-  j.key("chords").begin_array();  // of the model (kernel/chords.h)
+  j.key("chords").begin_array();  // of the model (kernel/repair/chords.h)
   for (std::size_t k = 0; k < r.chords.outer.size(); ++k) {
     j.begin_object();
     j.key("outer_chords").value(static_cast<std::uint64_t>(r.chords.outer[k].size()));

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "io/mesh_io.h"
-#include "mapping/map_certificate.h"
-#include "mapping/vsdm_pipeline.h"
+#include "io/mesh/mesh_io.h"
+#include "mapping/certificate/map_certificate.h"
+#include "mapping/pipeline/vsdm_pipeline.h"
 
 namespace vsdm::cli {
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "io/json_writer.h"
-#include "kernel/chords.h"
-#include "kernel/tet_mesh.h"
+#include "io/json/json_writer.h"
+#include "kernel/repair/chords.h"
+#include "kernel/mesh/tet_mesh.h"
 
 namespace vsdm::cli {
 
@@ -62,7 +62,7 @@ ChordSides parse_chord_sides(const std::string& s);
 /// (nullopt: no splits).
 std::optional<ChordSides> parse_chords_option(const std::optional<std::string>& value);
 
-/// Splits the chords of the structures (kernel/chords.h) before a
+/// Splits the chords of the structures (kernel/repair/chords.h) before a
 /// mesh is written: the report lines ("  chords     ...") and a "chords"
 /// member of j. Implemented in split_chords_command.cpp.
 std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,

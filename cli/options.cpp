@@ -4,10 +4,10 @@
 #include <charconv>
 #include <cmath>
 
-#include "io/double_format.h"
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "io/tetgen_reader.h"
+#include "io/common/double_format.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "io/mesh/tetgen_reader.h"
 
 namespace vsdm::cli {
 

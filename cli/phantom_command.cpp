@@ -1,4 +1,4 @@
-// vsdm phantom: the built-in brain-like phantom (io/phantom.h), meshed with
+// vsdm phantom: the built-in brain-like phantom (io/organ/phantom.h), meshed with
 // CGAL Mesh_3, written, validated and certified like vsdm mesh-image's
 // output.
 #include <cstdio>
@@ -7,11 +7,11 @@
 #include "cli/model_output.h"
 #include "cli/options.h"
 #include "cli/report.h"
-#include "io/file_util.h"
-#include "io/json_writer.h"
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "io/phantom.h"
+#include "io/common/file_util.h"
+#include "io/json/json_writer.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "io/organ/phantom.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "io/double_format.h"
+#include "io/common/double_format.h"
 
 namespace vsdm::cli {
 namespace {

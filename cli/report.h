@@ -3,10 +3,10 @@
 
 #include <string>
 
-#include "io/json_writer.h"
-#include "io/mesh_io.h"
-#include "kernel/census.h"
-#include "kernel/validation.h"
+#include "io/json/json_writer.h"
+#include "io/mesh/mesh_io.h"
+#include "kernel/exact/census.h"
+#include "kernel/mesh/validation.h"
 
 namespace vsdm::cli {
 

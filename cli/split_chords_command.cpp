@@ -1,5 +1,5 @@
 // vsdm split-chords: removes the outer chords of internal structures
-// (kernel/chords.h) from a labelled tet mesh made elsewhere, by edge
+// (kernel/repair/chords.h) from a labelled tet mesh made elsewhere, by edge
 // splits; vsdm mesh-image and vsdm phantom do it by default. The file
 // written is validated and certified like theirs.
 #include <algorithm>
@@ -11,13 +11,13 @@
 #include "cli/model_output.h"
 #include "cli/options.h"
 #include "cli/report.h"
-#include "io/file_util.h"
-#include "io/json_writer.h"
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "kernel/census.h"
-#include "kernel/chords.h"
-#include "kernel/validation.h"
+#include "io/common/file_util.h"
+#include "io/json/json_writer.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "kernel/exact/census.h"
+#include "kernel/repair/chords.h"
+#include "kernel/mesh/validation.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <map>
 
-#include "io/double_format.h"
-#include "io/file_util.h"
-#include "io/mesh_io.h"
-#include "io/parse_error.h"
-#include "io/sha256.h"
-#include "kernel/topology.h"
-#include "kernel/validation.h"
+#include "io/common/double_format.h"
+#include "io/common/file_util.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/parse_error.h"
+#include "io/common/sha256.h"
+#include "kernel/mesh/topology.h"
+#include "kernel/mesh/validation.h"
 
 namespace vsdm::cli {
 Point3 json_point(const JsonValue& v, std::string_view what, const std::string& src) {
@@ -28,7 +28,7 @@ std::int32_t json_label(const JsonValue& v, const std::string& src) {
   return static_cast<std::int32_t>(x);
 }
 
-// Fits the surface whose vertices are pts (mapping/inner_target.h); a
+// Fits the surface whose vertices are pts (mapping/target/inner_target.h); a
 // sphere when the three semi-axes agree to 1e-3.
 Quadric fit_quadric(const std::vector<Point3>& pts, double& deviation) {
   Quadric q;

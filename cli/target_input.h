@@ -19,9 +19,9 @@
 #include <utility>
 #include <vector>
 
-#include "io/json_reader.h"
-#include "mapping/inner_target.h"
-#include "mapping/vsdm_pipeline.h"
+#include "io/json/json_reader.h"
+#include "mapping/target/inner_target.h"
+#include "mapping/pipeline/vsdm_pipeline.h"
 
 namespace vsdm::cli {
 

@@ -48,22 +48,17 @@ vsdm_add_fuzzer(fuzz_census vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # Chords of internal structures and their splits, against a brute-force
 # count and a GMP rational orientation of every new tet.
 vsdm_add_fuzzer(fuzz_chords vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-target_include_directories(fuzz_chords PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
 # Kernel regions of link polyhedra against a rational vertex-enumeration oracle.
 vsdm_add_fuzzer(fuzz_link_kernel vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-target_include_directories(fuzz_link_kernel PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
-vsdm_add_fuzzer(fuzz_inr vsdm_io)
+vsdm_add_fuzzer(fuzz_inr vsdm_organ)
 vsdm_add_fuzzer(fuzz_surface_io vsdm_io)
 vsdm_add_fuzzer(fuzz_json vsdm_io)
 # The surface predicates (ray crossings, radial-bijection certificate) against GMP rationals.
 vsdm_add_fuzzer(fuzz_surface_predicates vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-target_include_directories(fuzz_surface_predicates PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
 # The target-volume description of vsdm map (cli/target_input.cpp).
 vsdm_add_fuzzer(fuzz_target_volume vsdm_mapping vsdm_io)
 target_sources(fuzz_target_volume PRIVATE ${PROJECT_SOURCE_DIR}/cli/target_input.cpp)
-# The certificate of a volume map (mapping/map_certificate.h) against GMP rationals.
+# The certificate of a volume map (mapping/certificate/map_certificate.h) against GMP rationals.
 vsdm_add_fuzzer(fuzz_map_certificate vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-target_include_directories(fuzz_map_certificate PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)
-# Correction methods 1 and 2 (mapping/surface_correction.h) against GMP rationals.
+# Correction methods 1 and 2 (mapping/volume/surface_correction.h) against GMP rationals.
 vsdm_add_fuzzer(fuzz_surface_correction vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-target_include_directories(fuzz_surface_correction PRIVATE ${PROJECT_SOURCE_DIR}/tests/kernel)

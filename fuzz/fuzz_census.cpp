@@ -30,10 +30,10 @@
 #include <string>
 #include <vector>
 
-#include "kernel/census.h"
-#include "kernel/orientation.h"
-#include "kernel/sign.h"
-#include "kernel/tet_mesh.h"
+#include "kernel/exact/census.h"
+#include "kernel/exact/orientation.h"
+#include "kernel/exact/sign.h"
+#include "kernel/mesh/tet_mesh.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// libFuzzer harness for kernel/chords.h: find_chords against a brute-force
+// libFuzzer harness for kernel/repair/chords.h: find_chords against a brute-force
 // count, and split_chords against exact invariants checked with GMP
 // rationals (independent of CGAL's filtered predicates):
 //   - every tet holding a new vertex is strictly positive (mpq orientation);
@@ -30,11 +30,11 @@
 #include <string>
 #include <vector>
 
-#include "exact_oracle.h"
-#include "kernel/chords.h"
-#include "kernel/cube_mesh.h"
-#include "kernel/tet_mesh.h"
-#include "kernel/topology.h"
+#include "tests/support/exact_oracle.h"
+#include "kernel/repair/chords.h"
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/tet_mesh.h"
+#include "kernel/mesh/topology.h"
 
 namespace {
 

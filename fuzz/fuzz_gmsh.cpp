@@ -1,4 +1,4 @@
-// libFuzzer harness for the Gmsh reader (io/gmsh_reader.h), formats 2.x and
+// libFuzzer harness for the Gmsh reader (io/mesh/gmsh_reader.h), formats 2.x and
 // 4.1. Bad input must end in a ParseError; anything else that escapes is a
 // bug. An accepted mesh must be well formed and survive write_gmsh22_string
 // + read_gmsh unchanged (so a 4.1 file also goes through 2.2).
@@ -9,8 +9,8 @@
 #include <string_view>
 
 #include "fuzz/mesh_checks.h"
-#include "io/gmsh_reader.h"
-#include "io/gmsh_writer.h"
+#include "io/mesh/gmsh_reader.h"
+#include "io/mesh/gmsh_writer.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -1,5 +1,5 @@
-// libFuzzer harness for the INR label image reader (io/label_image.h) and,
-// on the small images it accepts, the repairs (io/image_repair.h). Bad input
+// libFuzzer harness for the INR label image reader (io/image/label_image.h) and,
+// on the small images it accepts, the repairs (io/organ/organ_image.h). Bad input
 // must end in a ParseError (or, for the repairs, an OrganSpecError or
 // OrganDataError); anything else that escapes, a sanitizer report or a trap
 // below is a bug. An accepted image must be well formed and survive
@@ -14,9 +14,9 @@
 #include <string>
 #include <string_view>
 
-#include "io/image_repair.h"
-#include "io/label_image.h"
-#include "io/parse_error.h"
+#include "io/organ/organ_image.h"
+#include "io/image/label_image.h"
+#include "io/common/parse_error.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// libFuzzer harness for the strict JSON reader (io/json_reader.h). Bad input
+// libFuzzer harness for the strict JSON reader (io/json/json_reader.h). Bad input
 // must end in a ParseError; an accepted document, written again with the
 // project's JsonWriter, must parse to the same value (numbers bit for bit,
 // strings byte for byte, members in order). Deep nesting must be refused,
@@ -11,9 +11,9 @@
 #include <string>
 #include <string_view>
 
-#include "io/json_reader.h"
-#include "io/json_writer.h"
-#include "io/parse_error.h"
+#include "io/json/json_reader.h"
+#include "io/json/json_writer.h"
+#include "io/common/parse_error.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
-// Differential harness of the kernel-region computation (kernel/link_kernel.h)
-// against an independent exact oracle (tests/kernel/kernel_oracle.h: vertex
+// Differential harness of the kernel-region computation (kernel/link/link_kernel.h)
+// against an independent exact oracle (tests/support/kernel_oracle.h: vertex
 // enumeration in GMP rationals). Fuzzer bytes build small, often degenerate
 // half-space sets: coplanar and repeated points, many planes through one
 // point, reversed pairs (flat kernels), slabs a few ulps thick, huge and tiny
@@ -13,8 +13,8 @@
 #include <cstring>
 #include <vector>
 
-#include "kernel/link_kernel.h"
-#include "kernel_oracle.h"
+#include "kernel/link/link_kernel.h"
+#include "tests/support/kernel_oracle.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// libFuzzer harness for the MEDIT reader (io/medit_reader.h). Bad input must
+// libFuzzer harness for the MEDIT reader (io/mesh/medit_reader.h). Bad input must
 // end in a ParseError; anything else that escapes (another exception, a
 // sanitizer report, a trap below) is a bug. An accepted mesh must be well
 // formed and survive write_medit_string + read_medit unchanged.
@@ -9,8 +9,8 @@
 #include <string_view>
 
 #include "fuzz/mesh_checks.h"
-#include "io/medit_reader.h"
-#include "io/medit_writer.h"
+#include "io/mesh/medit_reader.h"
+#include "io/mesh/medit_writer.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

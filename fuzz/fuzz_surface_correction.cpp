@@ -1,6 +1,6 @@
-// libFuzzer harness for mapping/surface_correction.h (Correction methods 1
+// libFuzzer harness for mapping/volume/surface_correction.h (Correction methods 1
 // and 2, steps v3 and v7) against what its header promises, checked with
-// GMP rationals (tests/kernel/exact_oracle.h), independent of CGAL's
+// GMP rationals (tests/support/exact_oracle.h), independent of CGAL's
 // filtered predicates:
 //   - the report's censuses equal rational censuses of the input and of
 //     the output, and the count of non-positive tets never rises;
@@ -29,12 +29,12 @@
 #include <string>
 #include <vector>
 
-#include "exact_oracle.h"
-#include "kernel/cube_mesh.h"
-#include "kernel/tet_mesh.h"
-#include "kernel/topology.h"
-#include "mapping/sphere_target.h"
-#include "mapping/surface_correction.h"
+#include "tests/support/exact_oracle.h"
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/tet_mesh.h"
+#include "kernel/mesh/topology.h"
+#include "mapping/target/sphere_target.h"
+#include "mapping/volume/surface_correction.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// libFuzzer harness for the surface readers (io/surface_io.h): the same
+// libFuzzer harness for the surface readers (io/surface/surface_io.h): the same
 // bytes go to the OFF, OBJ and STL readers. Bad input must end in a
 // ParseError; anything else that escapes (another exception, a sanitizer
 // report, a trap below) is a bug. An accepted surface must be well formed
@@ -15,8 +15,8 @@
 #include <string>
 #include <string_view>
 
-#include "io/parse_error.h"
-#include "io/surface_io.h"
+#include "io/common/parse_error.h"
+#include "io/surface/surface_io.h"
 
 namespace {
 

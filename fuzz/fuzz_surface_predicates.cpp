@@ -1,4 +1,4 @@
-// Differential libFuzzer harness for kernel/surface_predicates.h against an
+// Differential libFuzzer harness for kernel/exact/surface_predicates.h against an
 // exact rational oracle (GMP mpq; every finite binary64 converts exactly):
 // ray_triangle_crossing, face_orientation_census, count_ray_crossings, and
 // every claim certify_radial_bijection makes (a "bijective" verdict is
@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "exact_oracle.h"
-#include "kernel/surface_predicates.h"
+#include "tests/support/exact_oracle.h"
+#include "kernel/exact/surface_predicates.h"
 
 namespace {
 

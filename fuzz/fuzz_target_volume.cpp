@@ -14,8 +14,8 @@
 #include <string_view>
 
 #include "cli/target_input.h"
-#include "io/parse_error.h"
-#include "mapping/vsdm_pipeline.h"
+#include "io/common/parse_error.h"
+#include "mapping/pipeline/vsdm_pipeline.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// libFuzzer harness for the TetGen reader (io/tetgen_reader.h). The input is
+// libFuzzer harness for the TetGen reader (io/mesh/tetgen_reader.h). The input is
 // the .node text and the .ele text joined by the first "\n@@\n" (without it,
 // all of it is the .node text and the .ele text is empty). Bad input must end
 // in a ParseError; anything else that escapes is a bug. An accepted mesh must
@@ -10,8 +10,8 @@
 #include <string_view>
 
 #include "fuzz/mesh_checks.h"
-#include "io/tetgen_reader.h"
-#include "io/tetgen_writer.h"
+#include "io/mesh/tetgen_reader.h"
+#include "io/mesh/tetgen_writer.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

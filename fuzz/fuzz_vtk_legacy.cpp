@@ -1,4 +1,4 @@
-// libFuzzer harness for the VTK legacy reader (io/vtk_legacy_reader.h),
+// libFuzzer harness for the VTK legacy reader (io/mesh/vtk_legacy_reader.h),
 // versions 2.0 to 5.1. Bad input must end in a ParseError; anything else that
 // escapes is a bug. An accepted mesh must be well formed and survive
 // write_vtk_legacy_string (4.2) + read_vtk_legacy unchanged.
@@ -9,8 +9,8 @@
 #include <string_view>
 
 #include "fuzz/mesh_checks.h"
-#include "io/vtk_legacy_reader.h"
-#include "io/vtk_legacy_writer.h"
+#include "io/mesh/vtk_legacy_reader.h"
+#include "io/mesh/vtk_legacy_writer.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -11,9 +11,9 @@
 #include <exception>
 #include <string>
 
-#include "io/parse_error.h"
-#include "kernel/census.h"
-#include "kernel/tet_mesh.h"
+#include "io/common/parse_error.h"
+#include "kernel/exact/census.h"
+#include "kernel/mesh/tet_mesh.h"
 
 namespace vsdm::fuzz {
 

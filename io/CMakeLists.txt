@@ -1,42 +1,46 @@
 # vsdm_io: file formats. Depends on the kernel's mesh model only; no CGAL.
 add_library(vsdm_io
-  double_format.cpp
-  text_scanner.cpp
-  file_util.cpp
-  mesh_io.cpp
-  medit_reader.cpp
-  medit_writer.cpp
-  vtk_legacy_reader.cpp
-  vtk_legacy_writer.cpp
-  vtu_writer.cpp
-  base64.cpp
-  gmsh_reader.cpp
-  gmsh_writer.cpp
-  tetgen_reader.cpp
-  tetgen_writer.cpp
-  sha256.cpp
-  json_writer.cpp
-  # Surface meshes and JSON input (mSDM, issue 5)
-  surface_io.cpp
-  json_reader.cpp
-  # Label images (organ input, issue 4)
-  label_image.cpp
-  image_repair.cpp
+  # common/: text scanning, round-trip doubles, atomic files, digests
+  common/double_format.cpp
+  common/text_scanner.cpp
+  common/file_util.cpp
+  common/base64.cpp
+  common/sha256.cpp
+  # mesh/: labelled tet meshes
+  mesh/mesh_io.cpp
+  mesh/medit_reader.cpp
+  mesh/medit_writer.cpp
+  mesh/vtk_legacy_reader.cpp
+  mesh/vtk_legacy_writer.cpp
+  mesh/vtu_writer.cpp
+  mesh/gmsh_reader.cpp
+  mesh/gmsh_writer.cpp
+  mesh/tetgen_reader.cpp
+  mesh/tetgen_writer.cpp
+  # surface/: triangle surfaces (OFF, OBJ, STL)
+  surface/surface_io.cpp
+  # json/: reports and target descriptions
+  json/json_writer.cpp
+  json/json_reader.cpp
+  # image/: label images (INR, .inr.gz)
+  image/label_image.cpp
 )
 target_include_directories(vsdm_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_io PUBLIC vsdm_kernel)
-# .inr.gz label images (label_image.cpp, issue 4)
 find_package(ZLIB REQUIRED)
 target_link_libraries(vsdm_io PRIVATE ZLIB::ZLIB)
 
-# vsdm_mesher: labelled tet meshes from segmentation images and the built-in
-# phantom, with CGAL Mesh_3. Mesh_3 translation units are heavy (about 50 s
-# and 3 GB each): they live here only, and only the CLI and test_mesher link
-# this library.
-add_library(vsdm_mesher
-  image_mesher.cpp    # CGAL Mesh_3: the only translation unit that instantiates it
-  phantom.cpp
-  organ_model.cpp
+# vsdm_organ (io/organ/): organ models from segmentation images and the
+# built-in phantom: the segmentation repairs, CGAL Mesh_3 and the model
+# assembly. Mesh_3 translation units are heavy (about 50 s and 3 GB each):
+# image_mesher.cpp is the only one; a binary that links this library but
+# not the mesher pulls only the repairs' objects.
+add_library(vsdm_organ
+  organ/voxel_repair.cpp     # digital topology and the mask repairs
+  organ/organ_image.cpp      # the organ and structures: labels, repairs, crop
+  organ/image_mesher.cpp     # CGAL Mesh_3: the only translation unit that instantiates it
+  organ/phantom.cpp
+  organ/organ_model.cpp
 )
-target_include_directories(vsdm_mesher PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(vsdm_mesher PUBLIC vsdm_io PRIVATE CGAL::CGAL)
+target_include_directories(vsdm_organ PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vsdm_organ PUBLIC vsdm_io PRIVATE CGAL::CGAL)

@@ -1,21 +1,25 @@
-# vsdm_kernel: the mesh model, topology, validation and the exact layer.
+# vsdm_kernel: the mesh model, the exact layer, link geometry and the
+# connectivity repairs. It uses nothing else of vsdm (io and mapping use it).
 # CGAL, GMP and MPFR are private: public headers are CGAL-free. CGAL lives
 # only in the .cpp files marked below, to keep builds lean.
 add_library(vsdm_kernel
-  census.cpp            # CGAL
-  orientation.cpp       # CGAL
-  topology.cpp
-  surface_topology.cpp
-  validation.cpp
-  reorient.cpp
-  # Link geometry (issue 3): star-shapedness and kernel regions
-  link_kernel.cpp
-  exact_lp.cpp          # CGAL (QP solver, exact)
-  kernel_polytope.cpp
-  # Surface predicates (issue 5)
-  surface_predicates.cpp  # CGAL
-  cube_mesh.cpp
-  chords.cpp
+  # mesh/: the mesh model, topology, validation (docs/architecture.md)
+  mesh/topology.cpp
+  mesh/surface_topology.cpp
+  mesh/validation.cpp
+  # exact/: exact predicates and the census
+  exact/orientation.cpp         # CGAL
+  exact/census.cpp              # CGAL
+  exact/surface_predicates.cpp  # CGAL
+  # link/: star-shapedness and kernel regions (steps v3/v7)
+  link/link_kernel.cpp
+  link/exact_lp.cpp             # CGAL (QP solver, exact)
+  link/kernel_polytope.cpp
+  # generate/: Kuhn cube meshes (vsdm generate, tests, benchmarks)
+  generate/cube_mesh.cpp
+  # repair/: vertex order, chords (connectivity vSDM needs)
+  repair/reorient.cpp
+  repair/chords.cpp
 )
 target_include_directories(vsdm_kernel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_kernel PRIVATE CGAL::CGAL)

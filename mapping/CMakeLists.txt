@@ -1,33 +1,37 @@
-# vsdm_mapping: the vSDM stages of the paper. Uses the kernel; CGAL only in
-# the .cpp files marked so.
+# vsdm_mapping: mSDM and vSDM, the paper's steps m1-m4 and v1-v8, with the
+# targets, the Table 1 metrics and the certificates of the maps. Uses the
+# kernel (never io); CGAL only in the .cpp files marked so.
 add_library(vsdm_mapping
-  # Correction method 1 (section 3.1, steps v3/v7): vsdm untangle
-  correction.cpp
-  # vSDM volume stages (section 3, issue 6)
-  relaxation.cpp                # v2/v6 (Eigen)
-  volume_distortion.cpp         # Table 1: r_angle, r_vol
-  preserving_map.cpp            # v4/v8, Eqs. (7)-(10)
-  inner_target.cpp              # v5: LT pose (PCA), placement (Eigen)
-  surface_correction.cpp        # v3/v7: Correction method 2 (constrained vertices along their target)
-  surface_distance.cpp          # Table 1: e_d, Eq. (11)
-  map_certificate.cpp           # the certificate of a volume map
-  vsdm_pipeline.cpp             # v1-v8
-  # mSDM surface mapping (section 2, steps m1-m4): vsdm map-surface
-  sphere_target.cpp
-  ellipsoid_target.cpp
-  mesh_target.cpp               # CGAL (AABB tree)
-  surface_rings.cpp
-  moving_point_grid.cpp
-  surface_distortion.cpp
-  fold_test.cpp
-  sdm_fit.cpp                   # m1
-  foldover_removal.cpp          # m2
-  ffd_landmarks.cpp             # m3
-  angle_area_optimization.cpp   # m4
-  msdm.cpp
-  surface_certificate.cpp
-  icosphere.cpp
-  principal_axes.cpp            # Eigen
+  # target/: target surfaces (phi of Eq. 1) and the inner-target placement
+  target/sphere_target.cpp
+  target/ellipsoid_target.cpp
+  target/mesh_target.cpp                # CGAL (AABB tree)
+  target/icosphere.cpp
+  target/principal_axes.cpp             # Eigen
+  target/inner_target.cpp               # v5: LT pose (PCA), placement (Eigen)
+  # surface/: mSDM (section 2, m1-m4): vsdm map-surface, and v1, v5
+  surface/msdm.cpp
+  surface/sdm_fit.cpp                   # m1
+  surface/foldover_removal.cpp          # m2, Eq. (1)
+  surface/ffd_landmarks.cpp             # m3
+  surface/angle_area_optimization.cpp   # m4, Eqs. (2)-(6)
+  surface/fold_test.cpp
+  surface/surface_rings.cpp
+  surface/moving_point_grid.cpp
+  # volume/: the vSDM volume stages (section 3)
+  volume/relaxation.cpp                 # v2/v6 (Eigen)
+  volume/correction.cpp                 # v3/v7: Correction method 1 (vsdm untangle)
+  volume/surface_correction.cpp         # v3/v7: Correction method 2
+  volume/preserving_map.cpp             # v4/v8, Eqs. (7)-(10)
+  # metrics/: Table 1 and the mSDM figures
+  metrics/volume_distortion.cpp         # r_angle, r_vol
+  metrics/surface_distance.cpp          # e_d, Eq. (11)
+  metrics/surface_distortion.cpp        # mSDM r_angle, r_area, E_s
+  # certificate/: what "certified" means for a surface map and a volume map
+  certificate/surface_certificate.cpp
+  certificate/map_certificate.cpp
+  # pipeline/: v1-v8 end to end (vsdm map)
+  pipeline/vsdm_pipeline.cpp
 )
 target_include_directories(vsdm_mapping PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_mapping PUBLIC vsdm_kernel PRIVATE CGAL::CGAL Eigen3::Eigen Threads::Threads)

@@ -8,16 +8,16 @@
 
 #include <catch2/catch.hpp>
 
-#include "tests/run_vsdm.h"
-#include "tests/temp_dir.h"
+#include "tests/support/run_vsdm.h"
+#include "tests/support/temp_dir.h"
 
-#include "exact_oracle.h"
-#include "io/file_util.h"
-#include "io/mesh_io.h"
-#include "io/sha256.h"
-#include "kernel/chords.h"
-#include "kernel/cube_mesh.h"
-#include "kernel/topology.h"
+#include "tests/support/exact_oracle.h"
+#include "io/common/file_util.h"
+#include "io/mesh/mesh_io.h"
+#include "io/common/sha256.h"
+#include "kernel/repair/chords.h"
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/topology.h"
 
 namespace fs = std::filesystem;
 

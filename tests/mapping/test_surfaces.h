@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "mapping/icosphere.h"
+#include "mapping/target/icosphere.h"
 
 namespace vsdm::test {
 

@@ -1,0 +1,562 @@
+#include "mapping/pipeline/vsdm_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "kernel/exact/orientation.h"
+#include "kernel/mesh/topology.h"
+#include "kernel/mesh/validation.h"
+#include "mapping/volume/preserving_map.h"
+#include "mapping/volume/relaxation.h"
+#include "mapping/target/sphere_target.h"
+#include "mapping/volume/surface_correction.h"
+
+namespace vsdm {
+
+Point3 Alignment::apply(const Point3& x) const {
+  return {scale * (x[0] - from[0]) + to[0], scale * (x[1] - from[1]) + to[1], scale * (x[2] - from[2]) + to[2]};
+}
+
+EllipsoidTarget make_ellipsoid_target(const EllipsoidPose& pose) {
+  // EllipsoidPose keeps the axes' directions as rows; EllipsoidTarget maps
+  // local to world by R y, so its columns are those directions.
+  Matrix3 r{};
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) r[k][i] = pose.rotation[i][k];
+  return EllipsoidTarget(pose.centre, pose.axes, r);
+}
+
+std::unique_ptr<TargetSurface> make_outer_target(const VolumeTargetSpec& target) {
+  if (target.sphere) return std::make_unique<SphereTarget>(target.outer.centre, target.outer.axes[0]);
+  return std::make_unique<EllipsoidTarget>(make_ellipsoid_target(target.outer));
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string fmt(double x, int digits = 3) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+std::string label_text(const std::vector<std::int32_t>& labels) {
+  std::string s;
+  for (const std::int32_t l : labels) s += (s.empty() ? "" : ", ") + std::to_string(l);
+  return s;
+}
+
+// A surface of the mesh (global ids) as a compact surface for mSDM.
+struct SubSurface {
+  std::vector<std::int32_t> global;        // local -> global
+  std::vector<std::int32_t> local;         // global -> local or -1
+  std::vector<Triangle> triangles;         // local ids
+};
+
+SubSurface sub_surface(std::size_t vertices, const std::vector<Triangle>& tris) {
+  SubSurface s;
+  s.local.assign(vertices, -1);
+  for (const Triangle& t : tris)
+    for (const std::int32_t v : t)
+      if (s.local[v] < 0) {
+        s.local[v] = static_cast<std::int32_t>(s.global.size());
+        s.global.push_back(v);
+      }
+  for (const Triangle& t : tris) s.triangles.push_back({s.local[t[0]], s.local[t[1]], s.local[t[2]]});
+  return s;
+}
+
+// The surface-stage constraint: tets whose four vertices are all
+// constrained keep their number of non-positive members around the moving
+// vertex from rising (DESIGN.md, hard cases).
+class ConstrainedTets {
+ public:
+  ConstrainedTets(const TetMesh& mesh, const MeshTopology& topo, const std::vector<std::uint8_t>& constrained)
+      : mesh_(mesh), ball_(mesh.points.size()) {
+    for (std::size_t v = 0; v < mesh.points.size(); ++v) {
+      if (!constrained[v]) continue;
+      for (const std::int32_t t : topo.one_ball(static_cast<std::int32_t>(v))) {
+        bool all = true;
+        for (const std::int32_t w : mesh.tets[t]) all = all && constrained[w];
+        if (all) ball_[v].push_back(t);
+      }
+    }
+  }
+
+  // The validator of one mSDM run on `s` (positions of its vertices in the
+  // run's own array, the others from the mesh, which does not change while
+  // the run lasts).
+  MoveValidator validator(const SubSurface& s) const {
+    return [this, &s](std::int32_t lv, const Point3& proposed, const std::vector<Point3>& pos) {
+      const std::int32_t g = s.global[lv];
+      int before = 0, after = 0;
+      for (const std::int32_t t : ball_[g]) {
+        Point3 q[4];
+        int at = -1;
+        for (int k = 0; k < 4; ++k) {
+          const std::int32_t w = mesh_.tets[t][k];
+          q[k] = s.local[w] >= 0 ? pos[s.local[w]] : mesh_.points[w];
+          if (w == g) at = k;
+        }
+        before += orientation(q[0], q[1], q[2], q[3]) != Sign::Positive;
+        q[at] = proposed;
+        after += orientation(q[0], q[1], q[2], q[3]) != Sign::Positive;
+      }
+      return after <= before;
+    };
+  }
+
+  std::size_t non_positive() const {
+    std::size_t n = 0;
+    std::vector<std::int32_t> seen;
+    for (const auto& b : ball_)
+      for (const std::int32_t t : b) seen.push_back(t);
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    for (const std::int32_t t : seen) n += tet_orientation(mesh_, static_cast<std::size_t>(t)) != Sign::Positive;
+    return n;
+  }
+
+ private:
+  const TetMesh& mesh_;
+  std::vector<std::vector<std::int32_t>> ball_;
+};
+
+class Pipeline {
+ public:
+  Pipeline(const TetMesh& model, const VolumeTargetSpec& spec, const VsdmOptions& options)
+      : model_(model), spec_(spec), opt_(options) {}
+
+  VsdmResult run();
+
+ private:
+  void progress(const std::string& step, double fraction, const std::string& text) const {
+    if (opt_.progress) opt_.progress(step, fraction, text);
+  }
+  void check_input();
+  void align();
+  void stage_done(VsdmStage& st, Clock::time_point t0);
+  MsdmResult map_surface(const std::string& step, const SubSurface& s, const TargetSurface& target,
+                         const ConstrainedTets& ct, std::uint64_t seed) const;
+  void v1();
+  void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
+  void correct(const std::string& name, bool with_inner);
+  VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
+  void v5(std::size_t attempt);
+  void inner_steps();
+  void table();
+
+  const TetMesh& model_;
+  const VolumeTargetSpec& spec_;
+  const VsdmOptions& opt_;
+  VsdmResult r_;
+  MeshTopology topo_;
+  TetMesh aligned_;                          // the model after the similarity transform
+  std::unique_ptr<TargetSurface> outer_;
+  std::vector<EllipsoidTarget> inner_;
+  std::vector<std::vector<Triangle>> ims_tris_;
+  std::vector<Triangle> oms_tris_;
+  std::vector<std::uint8_t> oms_, constrained_;  // OMS; OMS or IMS
+  VertexClasses classes_;
+};
+
+void Pipeline::check_input() {
+  // Labels that do not exist, before anything else (validation would also
+  // say so, less directly).
+  std::vector<std::int32_t> present(model_.labels.begin(), model_.labels.end());
+  std::sort(present.begin(), present.end());
+  present.erase(std::unique(present.begin(), present.end()), present.end());
+  for (std::size_t k = 0; k < spec_.inner.size(); ++k) {
+    if (spec_.inner[k].labels.empty()) throw VsdmInputError("inner target " + std::to_string(k) + " names no label");
+    for (const std::int32_t l : spec_.inner[k].labels)
+      if (!std::binary_search(present.begin(), present.end(), l))
+        throw VsdmInputError("inner target " + std::to_string(k) + " names label " + std::to_string(l) +
+                             ", which no tet of the model has (labels present: " + label_text(present) + ")");
+  }
+  ValidationOptions vo;
+  for (const InnerTargetSpec& s : spec_.inner) vo.structures.push_back(s.labels);
+  const MeshValidation val = validate_mesh(model_, vo);
+  if (!val.valid()) {
+    std::string msg = "the model is not a valid tet mesh:";
+    for (const ValidationIssue& i : val.issues)
+      if (i.severity == Severity::Error) msg += " " + i.message;
+    throw VsdmInputError(msg);
+  }
+  // Among the obstacles: a structure touching the outer surface or another
+  // structure (the concurrent v5 relies on the latter).
+  if (!val.mappable_to_ball()) {
+    std::string msg = "the model cannot be mapped to a ball:";
+    for (const std::string& o : val.obstacles) msg += " " + o + ";";
+    msg.pop_back();
+    throw VsdmInputError(msg);
+  }
+  const Census c = exact_census(model_);
+  if (!c.all_positive())
+    throw VsdmInputError("the model has " + std::to_string(c.zero + c.negative) +
+                         " non-positive tets (exact predicates); vSDM maps a positive mesh: run vsdm untangle first");
+}
+
+void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
+  st.seconds = seconds_since(t0);
+  st.census = exact_census(r_.mapped);
+  if (st.name != "align") {
+    st.has_oms_folds = true;
+    st.oms_folds = FoldTest(*outer_).census(r_.mapped.points, oms_tris_);
+  }
+  if (!inner_.empty() && ims_tris_.size() == inner_.size())
+    for (std::size_t k = 0; k < inner_.size(); ++k)
+      st.ims_folds.push_back(FoldTest(inner_[k]).census(r_.mapped.points, ims_tris_[k]));
+  st.constrained_non_positive = ConstrainedTets(r_.mapped, topo_, constrained_).non_positive();
+  progress(st.name, 1.0,
+           std::to_string(st.census.zero + st.census.negative) + " non-positive tets, " + fmt(st.seconds) + " s");
+  if (opt_.on_stage) opt_.on_stage(st, r_.mapped);
+  r_.stages.push_back(std::move(st));
+}
+
+void Pipeline::align() {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = "align";
+  st.title = "similarity transform into the outer target";
+  Point3 c{0, 0, 0};
+  std::size_t n = 0;
+  for (std::size_t v = 0; v < oms_.size(); ++v)
+    if (oms_[v]) {
+      for (int k = 0; k < 3; ++k) c[k] += model_.points[v][k];
+      ++n;
+    }
+  for (double& x : c) x /= static_cast<double>(n);
+  // The scale that puts every model vertex at level `fill` or less of the
+  // outer target, centred on its centre.
+  EllipsoidPose unit = spec_.outer;
+  if (spec_.sphere) unit.rotation = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  double worst = 0;
+  for (const Point3& p : model_.points) {
+    Point3 q{p[0] - c[0] + unit.centre[0], p[1] - c[1] + unit.centre[1], p[2] - c[2] + unit.centre[2]};
+    worst = std::max(worst, unit.level(q));
+  }
+  r_.alignment.from = c;
+  r_.alignment.to = spec_.outer.centre;
+  r_.alignment.scale = opt_.fill / worst;
+  for (Point3& p : r_.mapped.points) p = r_.alignment.apply(p);
+  aligned_ = r_.mapped;
+  st.notes.push_back("x -> " + fmt(r_.alignment.scale, 6) + " (x - " + point_text(c) + ") + " +
+                     point_text(spec_.outer.centre) + ": the model fills " + fmt(opt_.fill) +
+                     " of the outer target");
+  for (std::size_t k = 0; k < spec_.inner.size(); ++k)
+    if (!r_.chords.outer[k].empty() || r_.chords.four_ims_outside[k] > 0)
+      st.notes.push_back("structure " + label_text(spec_.inner[k].labels) + " has " +
+                         std::to_string(r_.chords.outer[k].size()) + " outer chords and " +
+                         std::to_string(r_.chords.four_ims_outside[k]) +
+                         " tets outside it with all four vertices on its surface: on a convex inner target they are "
+                         "positive only in dents of the mapped surface, and no free vertex can fix the latter "
+                         "(vsdm split-chords removes both; mesh-image and phantom do by default)");
+  stage_done(st, t0);
+}
+
+MsdmResult Pipeline::map_surface(const std::string& step, const SubSurface& s, const TargetSurface& target,
+                                 const ConstrainedTets& ct, std::uint64_t seed) const {
+  std::vector<Point3> pts;
+  pts.reserve(s.global.size());
+  for (const std::int32_t g : s.global) pts.push_back(r_.mapped.points[g]);
+  MsdmConstraints cons;
+  cons.validator = ct.validator(s);
+  cons.validate_m2 = false;
+  MsdmOptions mo = opt_.msdm;
+  mo.seed = seed;
+  mo.on_stage = [&](const StageReport& sr) {
+    progress(step, -1, sr.name + " " + sr.title + ": " + std::to_string(sr.folds.folded()) + " folded faces, " +
+                           fmt(sr.seconds) + " s");
+  };
+  return run_msdm(pts, s.triangles, target, cons, mo);
+}
+
+void Pipeline::v1() {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = "v1";
+  st.title = "mSDM of the OMS onto the OTS";
+  const SubSurface s = sub_surface(r_.mapped.points.size(), oms_tris_);
+  const ConstrainedTets ct(r_.mapped, topo_, oms_);
+  const MsdmResult m = map_surface("v1", s, *outer_, ct, opt_.seed);
+  for (std::size_t i = 0; i < s.global.size(); ++i) r_.mapped.points[s.global[i]] = m.points[i];
+  st.msdm = m.stages;
+  st.moves = s.global.size();
+  if (!m.fold_free) st.notes.push_back("mSDM left folded faces: " + m.failure);
+  stage_done(st, t0);
+}
+
+void Pipeline::relax(const std::string& name, const std::vector<std::uint8_t>& fixed) {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = name;
+  st.title = name == "v2" ? "relaxation of the non-OMS vertices" : "relaxation of the inner vertices";
+  progress(name, 0, "harmonic solve");
+  const RelaxationReport rr = relax_to_centroids(r_.mapped, topo_, fixed);
+  st.moves = rr.free_vertices;
+  st.notes.push_back("fixed point of the centroid sweeps by a sparse solve (Eigen conjugate gradient, incomplete "
+                     "Cholesky): " + std::to_string(rr.iterations) + " iterations, relative residual " +
+                     fmt(rr.residual) + ", fixed-point error " + fmt(rr.fixed_point_error));
+  stage_done(st, t0);
+}
+
+void Pipeline::correct(const std::string& name, bool with_inner) {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = name;
+  st.title = with_inner ? "Correction methods 1 and 2 (IMS along their ITS, OMS along the OTS)"
+                        : "Correction method 1, and method 2 for OMS vertices along the OTS";
+  std::vector<ConstrainedSurface> surfaces;
+  surfaces.push_back({outer_.get(), oms_tris_});
+  SurfaceCorrectionOptions so;
+  so.surface_of.assign(r_.mapped.points.size(), -1);
+  for (std::size_t v = 0; v < oms_.size(); ++v)
+    if (oms_[v]) so.surface_of[v] = 0;
+  if (with_inner)
+    for (std::size_t k = 0; k < inner_.size(); ++k) {
+      surfaces.push_back({&inner_[k], ims_tris_[k]});
+      for (const Triangle& t : ims_tris_[k])
+        for (const std::int32_t v : t) so.surface_of[v] = static_cast<std::int32_t>(k + 1);
+    }
+  so.progress = [&](const SurfaceCorrectionProgress& p) {
+    progress(name, -1, "round " + std::to_string(p.round) + ": " + std::to_string(p.non_positive) + " non-positive");
+  };
+  const SurfaceCorrectionReport cr = correct_with_surfaces(r_.mapped, topo_, surfaces, so);
+  st.moves = cr.surface_moves + cr.method1_moves;
+  st.notes.push_back(std::to_string(cr.before.zero + cr.before.negative) + " -> " +
+                     std::to_string(cr.after.zero + cr.after.negative) + " non-positive tets in " +
+                     std::to_string(cr.rounds) + " rounds: " + std::to_string(cr.method1_moves) +
+                     " method-1 moves, " + std::to_string(cr.surface_moves) + " surface moves (method 2)");
+  for (const StuckCluster& c : cr.stuck)
+    st.notes.push_back("left: " + std::to_string(c.tets.size()) + " tets (first " + std::to_string(c.tets[0]) + "), " +
+                       std::to_string(c.free_vertices) + " free vertices, " + std::to_string(c.tets_all_fixed) +
+                       " with four constrained vertices");
+  stage_done(st, t0);
+}
+
+VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<std::uint8_t>& fixed) {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = name;
+  st.title = name == "v4" ? "angle- and volume-preserving mapping, OMS fixed"
+                          : "angle- and volume-preserving mapping, OMS and IMS fixed";
+  const VolumeDistortion before = volume_distortion(aligned_, r_.mapped);
+  PreservingOptions po;
+  po.mu_v = opt_.mu_v;
+  po.fixed = fixed;
+  po.seed = opt_.seed + (name == "v4" ? 4 : 8);
+  po.max_sweeps = opt_.preserving_sweeps;
+  po.progress = [&](std::size_t sweep, std::size_t moves, double energy) {
+    progress(name, static_cast<double>(sweep) / static_cast<double>(po.max_sweeps),
+             "sweep " + std::to_string(sweep) + ": " + std::to_string(moves) + " moves, E_v " + fmt(energy, 6));
+  };
+  const PreservingReport pr = preserve_angles_volumes(r_.mapped, aligned_, topo_, po);
+  const VolumeDistortion after = volume_distortion(aligned_, r_.mapped);
+  st.moves = pr.moves;
+  st.energy_before = pr.energy_before;
+  st.energy_after = pr.energy_after;
+  st.notes.push_back(std::to_string(pr.sweeps) + " sweeps, " + std::to_string(pr.moves) + " moves (" +
+                     std::to_string(pr.refused) + " trials refused by the exact test), psi_v " + fmt(pr.psi_v) +
+                     ", E_v " + fmt(pr.energy_before, 6) + " -> " + fmt(pr.energy_after, 6) +
+                     (pr.converged ? "" : " (sweep limit reached)"));
+  st.notes.push_back("r_angle " + fmt(before.r_angle) + " -> " + fmt(after.r_angle) + " %, r_vol " +
+                     fmt(before.r_vol) + " -> " + fmt(after.r_vol) + " %");
+  stage_done(st, t0);
+  if (name == "v8") {
+    r_.table.before_v8 = before;
+    r_.table.after_v8 = after;
+  }
+  return after;
+}
+
+void Pipeline::v5(std::size_t attempt) {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = "v5";
+  st.title = "inner targets and mSDM of each IMS onto its ITS";
+  if (attempt > 0)
+    st.title += " (attempt " + std::to_string(attempt + 1) + ", seeds + " + std::to_string(1000 * attempt) + ")";
+  inner_.clear();
+  const std::size_t n = spec_.inner.size();
+  std::vector<EllipsoidPose> poses(n);
+  std::vector<std::uint8_t> frozen(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!spec_.inner[k].automatic) {
+      poses[k] = spec_.inner[k].pose;
+      frozen[k] = 1;
+      continue;
+    }
+    std::vector<Point3> pts;
+    std::vector<std::uint8_t> seen(r_.mapped.points.size(), 0);
+    for (const Triangle& t : ims_tris_[k])
+      for (const std::int32_t v : t)
+        if (!seen[v]) {
+          seen[v] = 1;
+          pts.push_back(r_.mapped.points[v]);
+        }
+    poses[k] = fit_ellipsoid_pca(pts);
+    st.notes.push_back("LT " + std::to_string(k) + " (labels " + label_text(spec_.inner[k].labels) +
+                       "): PCA of " + std::to_string(pts.size()) + " IMS vertices, centre " +
+                       point_text(poses[k].centre) + ", semi-axes " + fmt(poses[k].axes[0]) + ", " +
+                       fmt(poses[k].axes[1]) + ", " + fmt(poses[k].axes[2]));
+  }
+  EllipsoidPose outer = spec_.outer;
+  if (spec_.sphere) outer.rotation = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  const PlacementReport pl = place_inner_targets(poses, outer, opt_.inner_margin, frozen);
+  for (const std::string& s : pl.notes) st.notes.push_back(s);
+  r_.placement_notes = pl.notes;
+  if (!pl.ok) throw VsdmInputError("the inner targets do not fit: " + (pl.notes.empty() ? std::string() : pl.notes.back()));
+  r_.inner_targets = poses;
+  for (const EllipsoidPose& p : poses) inner_.push_back(make_ellipsoid_target(p));
+
+  // mSDM of each IMS, "several IMSs at once": the runs are independent (the
+  // structures share no vertex, the OMS is fixed), so they may run
+  // concurrently; positions are written back after all have finished.
+  std::vector<SubSurface> subs;
+  for (std::size_t k = 0; k < n; ++k) subs.push_back(sub_surface(r_.mapped.points.size(), ims_tris_[k]));
+  const ConstrainedTets ct(r_.mapped, topo_, constrained_);
+  std::vector<MsdmResult> results(n);
+  std::vector<std::string> errors(n);
+  auto run_one = [&](std::size_t k) {
+    try {
+      results[k] = map_surface("v5", subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt);
+    } catch (const std::exception& e) {
+      errors[k] = e.what();
+    }
+  };
+  unsigned threads = opt_.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : opt_.threads;
+  if (threads <= 1 || n <= 1) {
+    for (std::size_t k = 0; k < n; ++k) run_one(k);
+  } else {
+    std::size_t next = 0;
+    while (next < n) {
+      std::vector<std::thread> pool;
+      for (unsigned i = 0; i < threads && next < n; ++i) pool.emplace_back(run_one, next++);
+      for (std::thread& t : pool) t.join();
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!errors[k].empty()) throw VsdmInputError("structure " + label_text(spec_.inner[k].labels) + ": " + errors[k]);
+    for (std::size_t i = 0; i < subs[k].global.size(); ++i) r_.mapped.points[subs[k].global[i]] = results[k].points[i];
+    for (const StageReport& sr : results[k].stages) st.msdm.push_back(sr);
+    st.moves += subs[k].global.size();
+    if (!results[k].fold_free)
+      st.notes.push_back("mSDM of structure " + label_text(spec_.inner[k].labels) + " left folded faces: " +
+                         results[k].failure);
+  }
+  stage_done(st, t0);
+}
+
+// Steps v5-v7, attempted again from the state after v4 with other mSDM
+// seeds while v7 leaves non-positive tets (a jam of free vertices that
+// Correction method 1 cannot undo one vertex at a time depends on where
+// mSDM put the IMS vertices); the best attempt is kept.
+void Pipeline::inner_steps() {
+  const std::vector<Point3> after_v4 = r_.mapped.points;
+  std::vector<Point3> best_points;
+  std::vector<EllipsoidTarget> best_inner;
+  std::vector<EllipsoidPose> best_poses;
+  std::size_t best = SIZE_MAX, best_attempt = 0;
+  const std::size_t attempts = std::max<std::size_t>(1, opt_.inner_attempts);
+  for (std::size_t a = 0; a < attempts; ++a) {
+    if (a > 0) r_.mapped.points = after_v4;
+    v5(a);
+    relax("v6", constrained_);
+    correct("v7", true);
+    const Census& c = r_.stages.back().census;
+    const std::size_t bad = c.zero + c.negative;
+    if (bad < best) {
+      best = bad;
+      best_attempt = a;
+      if (a + 1 < attempts && bad > 0) {
+        best_points = r_.mapped.points;
+        best_inner = inner_;
+        best_poses = r_.inner_targets;
+      }
+    }
+    if (bad == 0) return;
+  }
+  if (best_attempt + 1 == attempts) return;  // the last attempt is the best: nothing to restore
+  const auto t0 = Clock::now();
+  r_.mapped.points = best_points;
+  inner_ = best_inner;
+  r_.inner_targets = best_poses;
+  VsdmStage st;
+  st.name = "v7";
+  st.title = "the best of " + std::to_string(attempts) + " attempts of v5-v7 kept: attempt " +
+             std::to_string(best_attempt + 1);
+  stage_done(st, t0);
+}
+
+void Pipeline::table() {
+  const VsdmStage& last = r_.stages.back();
+  r_.table.inverted = last.census.zero + last.census.negative;
+  for (std::size_t k = 0; k < inner_.size(); ++k) {
+    SurfaceDistance d = surface_distance(r_.mapped.points, ims_tris_[k], inner_[k], 0, opt_.seed);
+    // In the model's units.
+    const double u = 1.0 / r_.alignment.scale;
+    for (double* x : {&d.model_to_target, &d.target_to_model, &d.e_d, &d.max_model_to_target, &d.max_target_to_model})
+      *x *= u;
+    r_.table.e_d.push_back(d);
+  }
+}
+
+VsdmResult Pipeline::run() {
+  check_input();
+  r_.mapped = model_;
+  topo_ = MeshTopology::build(model_);
+  std::vector<std::vector<std::int32_t>> structures;
+  for (const InnerTargetSpec& s : spec_.inner) structures.push_back(s.labels);
+  r_.chords = find_chords(model_, topo_, structures);
+  classes_ = classify_vertices(model_, topo_, structures);
+  const std::size_t nv = model_.points.size();
+  oms_.assign(nv, 0);
+  constrained_.assign(nv, 0);
+  r_.vertex_class.assign(nv, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    oms_[v] = classes_.cls[v] == VertexClass::Oms;
+    constrained_[v] = classes_.cls[v] != VertexClass::Inner;
+    r_.vertex_class[v] = static_cast<std::int32_t>(classes_.cls[v]);
+  }
+  oms_tris_ = topo_.boundary_triangles();
+  for (const InnerTargetSpec& s : spec_.inner) ims_tris_.push_back(label_set_surface(model_, topo_, s.labels));
+  outer_ = make_outer_target(spec_);
+
+  align();
+  v1();
+  relax("v2", oms_);
+  correct("v3", false);
+  preserve("v4", oms_);
+  if (!spec_.inner.empty()) inner_steps();
+  preserve("v8", constrained_);
+  table();
+  r_.all_positive = r_.stages.back().census.all_positive();
+  if (!r_.all_positive) {
+    const Census& c = r_.stages.back().census;
+    r_.failure = std::to_string(c.zero + c.negative) + " non-positive tets are left after v8 (see the v3/v7 notes)";
+    std::size_t oc = r_.chords.total_outer();
+    for (const std::size_t n : r_.chords.four_ims_outside) oc += n;
+    if (oc > 0)
+      r_.failure += "; the model has outer chords or tets outside a structure with four vertices on its surface "
+                    "(see the align notes): vsdm split-chords removes them";
+  }
+  return std::move(r_);
+}
+
+}  // namespace
+
+VsdmResult run_vsdm(const TetMesh& model, const VolumeTargetSpec& target, const VsdmOptions& options) {
+  if (target.sphere ? !(target.outer.axes[0] > 0) : !(target.outer.axes[0] > 0 && target.outer.axes[1] > 0 && target.outer.axes[2] > 0))
+    throw VsdmInputError("the outer target needs positive semi-axes");
+  Pipeline p(model, target, options);
+  return p.run();
+}
+
+}  // namespace vsdm

@@ -1,0 +1,158 @@
+// vsdm mesh-image and vsdm phantom, run as a user runs them: exit codes,
+// messages, reports, determinism across processes, the bad-input catalogue.
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "tests/support/label_images.h"
+
+#include "io/common/file_util.h"
+#include "io/image/label_image.h"
+#include "tests/support/run_vsdm.h"
+#include "tests/support/temp_dir.h"
+
+using vsdm::test::Run;
+using vsdm::test::TempDir;
+using vsdm::test::run;
+
+using vsdm::test::ball_image;
+using vsdm::test::paint_ball;
+
+namespace {
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+// A ball of `label` (radius r voxels) in an n^3 image, 1 mm voxels.
+void paint(vsdm::LabelImage& img, double cx, double cy, double cz, double r, std::int32_t label) {
+  for (std::int64_t k = 0; k < img.nz; ++k)
+    for (std::int64_t j = 0; j < img.ny; ++j)
+      for (std::int64_t i = 0; i < img.nx; ++i)
+        if ((i - cx) * (i - cx) + (j - cy) * (j - cy) + (k - cz) * (k - cz) <= r * r)
+          img.labels[img.index(i, j, k)] = label;
+}
+
+}  // namespace
+
+TEST_CASE("vsdm phantom: mappable, certified by vsdm check, the same bytes in every process", "[cli][phantom]") {
+  TempDir dir;
+  const Run r = run("phantom " + dir / "a.mesh" + " --report " + dir / "a.json");
+  CHECK(r.status == 0);
+  CHECK(contains(r.output, "  verdict    MAPPABLE: "));
+  CHECK(contains(r.output, "structures 12, 51 genus 0 and strictly inside"));
+  const std::string json = vsdm::read_file(dir / "a.json");
+  CHECK(contains(json, "\"mappable_to_ball\": true"));
+  CHECK(contains(json, "\"exit_code\": 0"));
+  CHECK(contains(json, "\"right_putamen\": 51"));
+  const Run c = run("check " + dir / "a.mesh" + " --inner 12 --inner 51 --require-ball");
+  CHECK(c.status == 0);
+  CHECK(contains(c.output, "CERTIFIED: all"));
+  CHECK(run("phantom " + dir / "b.mesh --quiet").status == 0);
+  CHECK(vsdm::read_file(dir / "a.mesh") == vsdm::read_file(dir / "b.mesh"));
+  CHECK(run("phantom " + dir / "c.mesh --seed 7 --quiet").status == 0);
+  CHECK(vsdm::read_file(dir / "a.mesh") != vsdm::read_file(dir / "c.mesh"));
+  const Run bad = run("phantom " + dir / "d.mesh --size 10");
+  CHECK(bad.status == 2);
+  CHECK(contains(bad.output, "--size expects an integer in [2000, 5000000], found '10'"));
+}
+
+TEST_CASE("vsdm mesh-image: repairs, reports, and the same mesh in every process", "[cli][mesh-image]") {
+  TempDir dir;
+  vsdm::LabelImage img = ball_image(34, 13, 3);
+  paint(img, 16.5, 16.5, 16.5, 3, 0);   // a cavity
+  paint(img, 22, 16.5, 16.5, 3, 12);    // an inner structure
+  img.labels[img.index(1, 1, 1)] = 3;   // a stray voxel
+  vsdm::write_label_image(dir / "organ.inr.gz", img);
+  const std::string args = "mesh-image " + dir / "organ.inr.gz" + " ";
+  const Run r = run(args + dir / "a.mesh --inner 12 --size 4 --report " + dir / "a.json");
+  CHECK(r.status == 0);
+  CHECK(contains(r.output, "repair     organ: kept the largest of 2 components"));
+  CHECK(contains(r.output, "repair     organ: filled 1 cavity"));
+  CHECK(contains(r.output, "  verdict    MAPPABLE: "));
+  CHECK(contains(r.output, "vsdm mesh-image: ["));  // progress lines on stderr
+  const std::string json = vsdm::read_file(dir / "a.json");
+  CHECK(contains(json, "\"action\": \"largest_component\""));
+  CHECK(contains(json, "\"voxels_removed\": 1"));
+  CHECK(contains(json, "\"action\": \"fill_cavities\""));
+  CHECK(contains(json, "\"mappable_to_ball\": true"));
+  CHECK(contains(json, "\"manifold\": true"));
+  CHECK(run("check " + dir / "a.mesh --inner 12 --require-ball").status == 0);
+  CHECK(run(args + dir / "b.mesh --inner 12 --size 4 --quiet").status == 0);
+  CHECK(vsdm::read_file(dir / "a.mesh") == vsdm::read_file(dir / "b.mesh"));
+  // Another format, another bulk label.
+  const Run v = run(args + dir / "c.vtk --inner 12 --size 4 --bulk-label 7 --quiet");
+  CHECK(v.status == 0);
+  CHECK(run("check " + dir / "c.vtk --inner 12 --require-ball").status == 0);
+}
+
+TEST_CASE("vsdm mesh-image: a structure touching the outside is reported, --detach-inner fixes it",
+          "[cli][mesh-image]") {
+  TempDir dir;
+  vsdm::LabelImage img = ball_image(30, 11, 3);
+  paint(img, 14.5 + 9, 14.5, 14.5, 4, 7);
+  vsdm::write_label_image(dir / "t.inr", img);
+  const Run r = run("mesh-image " + dir / "t.inr " + dir / "t.mesh --inner 7 --size 3");
+  CHECK(r.status == 3);
+  CHECK(contains(r.output, "warning    structure 7 touches the outside of the organ at "));
+  CHECK(contains(r.output, "WRITTEN, NOT MAPPABLE to a ball: structure 7 touches the outer surface"));
+  CHECK(std::filesystem::exists(dir / "t.mesh"));
+  const Run d = run("mesh-image " + dir / "t.inr " + dir / "d.mesh --inner 7 --size 3 --detach-inner");
+  CHECK(d.status == 0);
+  CHECK(contains(d.output, "repair     structure 7: moved "));
+}
+
+TEST_CASE("vsdm mesh-image: the bad-input catalogue, exit codes and messages, nothing written", "[cli][mesh-image]") {
+  TempDir dir;
+  vsdm::write_label_image(dir / "ok.inr", ball_image(16, 5, 3));
+  const std::string good = vsdm::read_file(dir / "ok.inr");
+  vsdm::write_file_atomic(dir / "truncated.inr", good.substr(0, good.size() - 10));
+  std::string wrong = good;
+  wrong.replace(wrong.find("TYPE=unsigned fixed"), 19, "TYPE=complex       ");
+  vsdm::write_file_atomic(dir / "wrong_type.inr", wrong);
+  const std::string gz = vsdm::gzip(good);
+  vsdm::write_file_atomic(dir / "truncated.inr.gz", gz.substr(0, gz.size() / 2));
+  vsdm::write_file_atomic(dir / "not_inr.inr", "P5\n16 16\n255\n");
+
+  struct Bad {
+    std::string args;
+    int status;
+    std::string message;
+  };
+  const std::string out = dir / "out.mesh";
+  const Bad cases[] = {
+      {dir / "missing.inr " + out, 4,
+       "NOT WRITTEN: the image cannot be read: " + dir / "missing.inr: cannot open: No such file or directory"},
+      {dir / "wrong_type.inr " + out, 4,
+       dir / "wrong_type.inr:6: expected TYPE=unsigned fixed, signed fixed or float, found 'complex'"},
+      {dir / "truncated.inr " + out, 4,
+       dir / "truncated.inr: expected 4096 bytes of voxel data after the 256-byte header (16 x 16 x 16 voxels of 8 "
+             "bits), found 4086 (truncated?)"},
+      {dir / "truncated.inr.gz " + out, 4, "expected more gzip data, found end of file (truncated .gz)"},
+      {dir / "not_inr.inr " + out, 4, "expected '#INRIMAGE-4#{' (an INR label image; convert other formats to .inr "
+                                      "first), found 'P5'"},
+      {dir / "ok.inr " + out + " --inner 99", 2,
+       "--inner 99: label 99 has no voxel in " + dir / "ok.inr (labels present: 0 ("},
+      {dir / "ok.inr " + out + " --organ 4", 2, "--organ 4: label 4 has no voxel in "},
+      {dir / "ok.inr " + out + " --inner 3 --bulk-label 3", 2,
+       "--bulk-label 3 collides with --inner 3 (an internal structure keeps its first image label, 3); choose another "
+       "--bulk-label"},
+      {dir / "ok.inr " + dir / "out.obj", 2, "unknown mesh format '.obj': expected one of .mesh"},
+      {dir / "ok.inr " + dir / "ok.inr", 2, "the output would overwrite the input"},
+      {dir / "ok.inr", 2, "mesh-image takes an image (.inr, .inr.gz) and an output mesh"},
+      {dir / "ok.inr " + out + " --size 0", 2, "--size expects a number in"},
+  };
+  for (const Bad& b : cases) {
+    const Run r = run("mesh-image " + b.args + " --report " + dir / "report.json");
+    INFO(b.args << "\n" << r.output);
+    CHECK(r.status == b.status);
+    CHECK(contains(r.output, b.message));
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  // An unreadable image still gives a report that says why.
+  run("mesh-image " + dir / "wrong_type.inr " + out + " --report " + dir / "why.json");
+  const std::string json = vsdm::read_file(dir / "why.json");
+  CHECK(contains(json, "\"error\": \"" + dir / "wrong_type.inr:6: expected TYPE="));
+  CHECK(contains(json, "\"exit_code\": 4"));
+}

@@ -1,0 +1,313 @@
+// Tests of mapping/pipeline/vsdm_pipeline.h: each step's contract, determinism, and
+// bad input. The models are cube meshes (no Mesh_3 here) with blocks of
+// cells labelled as internal structures; the end-to-end runs on phantoms
+// are in tests/cli (they need the mesher).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "kernel/exact/census.h"
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/topology.h"
+#include "mapping/certificate/map_certificate.h"
+#include "kernel/repair/chords.h"
+#include "mapping/target/sphere_target.h"
+#include "mapping/pipeline/vsdm_pipeline.h"
+
+using namespace vsdm;
+
+namespace {
+
+// An n^3-cell cube in [0, 1]^3, bulk label 1, the cells of each block
+// (i0..i1, j0..j1, k0..k1, inclusive) labelled 12, 51, ...
+struct Block {
+  int i0, i1, j0, j1, k0, k1;
+  std::int32_t label;
+};
+
+TetMesh block_model(int n, const std::vector<Block>& blocks) {
+  CubeMeshOptions c;
+  c.n = n;
+  TetMesh m = make_cube_mesh(c);
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    Point3 g{0, 0, 0};
+    for (const std::int32_t v : m.tets[t])
+      for (int k = 0; k < 3; ++k) g[k] += m.points[v][k] / 4;
+    const int ci = static_cast<int>(g[0] * n), cj = static_cast<int>(g[1] * n), ck = static_cast<int>(g[2] * n);
+    for (const Block& b : blocks)
+      if (ci >= b.i0 && ci <= b.i1 && cj >= b.j0 && cj <= b.j1 && ck >= b.k0 && ck <= b.k1) m.labels[t] = b.label;
+  }
+  return m;
+}
+
+VolumeTargetSpec unit_ball(std::vector<std::vector<std::int32_t>> inner) {
+  VolumeTargetSpec s;
+  s.sphere = true;
+  s.outer.centre = {0, 0, 0};
+  s.outer.axes = {1, 1, 1};
+  for (auto& l : inner) {
+    InnerTargetSpec in;
+    in.labels = l;
+    s.inner.push_back(in);
+  }
+  return s;
+}
+
+bool same_bits(const Point3& a, const Point3& b) { return std::memcmp(&a, &b, sizeof(Point3)) == 0; }
+
+VsdmOptions quick_options() {
+  VsdmOptions o;
+  o.preserving_sweeps = 6;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("vsdm pipeline keeps each step's contract on a cube with two structures", "[vsdm_pipeline]") {
+  const TetMesh model = block_model(8, {{1, 2, 2, 4, 2, 5, 12}, {5, 6, 3, 5, 2, 5, 51}});
+  const VolumeTargetSpec spec = unit_ball({{12}, {51}});
+  const MeshTopology topo = MeshTopology::build(model);
+  const VertexClasses vc = classify_vertices(model, topo, {{12}, {51}});
+  VsdmOptions opt = quick_options();
+  std::vector<std::string> names;
+  std::vector<TetMesh> after;
+  std::vector<std::size_t> bad;
+  opt.on_stage = [&](const VsdmStage& s, const TetMesh& m) {
+    names.push_back(s.name);
+    after.push_back(m);
+    // The stage's census is the exact census of what it left.
+    const Census c = exact_census(m);
+    CHECK(c.zero + c.negative == s.census.zero + s.census.negative);
+    bad.push_back(c.zero + c.negative);
+    // Connectivity never changes.
+    CHECK(m.tets == model.tets);
+    CHECK(m.labels == model.labels);
+  };
+  const VsdmResult r = run_vsdm(model, spec, opt);
+  REQUIRE(names == std::vector<std::string>{"align", "v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"});
+  const SphereTarget ots({0, 0, 0}, 1.0);
+  auto stage = [&](const char* n) -> const TetMesh& {
+    return after[std::find(names.begin(), names.end(), n) - names.begin()];
+  };
+  auto bad_after = [&](const char* n) { return bad[std::find(names.begin(), names.end(), n) - names.begin()]; };
+  // align: a similarity, every vertex inside the ball.
+  for (const Point3& p : stage("align").points) CHECK(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) <= 0.95 + 1e-12);
+  CHECK(bad_after("align") == 0);
+  // v1: every OMS vertex on the OTS; nothing else moved.
+  for (std::size_t v = 0; v < model.points.size(); ++v) {
+    if (vc.cls[v] == VertexClass::Oms) CHECK(ots.distance(stage("v1").points[v]) <= 1e-12);
+    else CHECK(same_bits(stage("v1").points[v], stage("align").points[v]));
+  }
+  // v2/v6: the fixed vertices stay.
+  for (std::size_t v = 0; v < model.points.size(); ++v) {
+    if (vc.cls[v] == VertexClass::Oms) CHECK(same_bits(stage("v2").points[v], stage("v1").points[v]));
+    if (vc.cls[v] != VertexClass::Inner) CHECK(same_bits(stage("v6").points[v], stage("v5").points[v]));
+  }
+  // v3/v7: the census does not rise.
+  CHECK(bad_after("v3") <= bad_after("v2"));
+  CHECK(bad_after("v7") <= bad_after("v6"));
+  // v4/v8: no positive tet becomes non-positive; fixed vertices bit-identical.
+  CHECK(bad_after("v4") <= bad_after("v3"));
+  CHECK(bad_after("v8") <= bad_after("v7"));
+  for (std::size_t v = 0; v < model.points.size(); ++v) {
+    if (vc.cls[v] == VertexClass::Oms) CHECK(same_bits(stage("v4").points[v], stage("v3").points[v]));
+    if (vc.cls[v] != VertexClass::Inner) CHECK(same_bits(stage("v8").points[v], stage("v7").points[v]));
+  }
+  // The result: certified by the independent certificate, on target.
+  REQUIRE(r.all_positive);
+  std::vector<EllipsoidTarget> its;
+  for (const EllipsoidPose& p : r.inner_targets) its.push_back(make_ellipsoid_target(p));
+  std::vector<InnerStructure> inner{{{12}, label_set_surface(r.mapped, topo, {12}), &its[0]},
+                                    {{51}, label_set_surface(r.mapped, topo, {51}), &its[1]}};
+  const VolumeMapCertificate cert = certify_volume_map(r.mapped, topo, ots, inner);
+  INFO(cert.verdict()[0]);
+  CHECK(cert.certified());
+  // v4/v8: the greedy moves only lower E_v (Eq. 7).
+  for (const VsdmStage& s : r.stages)
+    if (s.name == "v4" || s.name == "v8") {
+      CHECK(s.energy_after <= s.energy_before);
+      CHECK(s.energy_after > 0);
+    }
+  REQUIRE(r.table.e_d.size() == 2);
+  for (const SurfaceDistance& e : r.table.e_d) {
+    CHECK(e.e_d >= 0);
+    CHECK(e.e_d < 0.5 / 8);  // well under the model's cell size (1/8)
+  }
+}
+
+TEST_CASE("vsdm pipeline is deterministic for a seed and independent of threads", "[vsdm_pipeline]") {
+  const TetMesh model = block_model(6, {{1, 2, 2, 3, 2, 3, 12}, {4, 4, 2, 3, 2, 3, 51}});
+  const VolumeTargetSpec spec = unit_ball({{12}, {51}});
+  VsdmOptions a = quick_options();
+  const VsdmResult r1 = run_vsdm(model, spec, a);
+  a.threads = 2;
+  const VsdmResult r2 = run_vsdm(model, spec, a);
+  REQUIRE(r1.mapped.points.size() == r2.mapped.points.size());
+  bool same = true;
+  for (std::size_t v = 0; v < r1.mapped.points.size(); ++v) same = same && same_bits(r1.mapped.points[v], r2.mapped.points[v]);
+  CHECK(same);
+  a.seed = 2;
+  const VsdmResult r3 = run_vsdm(model, spec, a);
+  bool differs = false;
+  for (std::size_t v = 0; v < r1.mapped.points.size(); ++v) differs = differs || !same_bits(r1.mapped.points[v], r3.mapped.points[v]);
+  CHECK(differs);
+}
+
+TEST_CASE("vsdm pipeline refuses labels that do not exist", "[vsdm_pipeline]") {
+  const TetMesh model = block_model(6, {{2, 3, 2, 3, 2, 3, 12}});
+  CHECK_THROWS_WITH(run_vsdm(model, unit_ball({{99}}), quick_options()),
+                    Catch::Contains("label 99") && Catch::Contains("labels present: 1, 12"));
+}
+
+TEST_CASE("vsdm pipeline refuses a structure touching the outer surface", "[vsdm_pipeline]") {
+  const TetMesh model = block_model(6, {{0, 2, 2, 3, 2, 3, 12}});
+  CHECK_THROWS_AS(run_vsdm(model, unit_ball({{12}}), quick_options()), VsdmInputError);
+}
+
+TEST_CASE("vsdm pipeline refuses structures that touch each other", "[vsdm_pipeline]") {
+  const TetMesh model = block_model(8, {{2, 3, 2, 5, 2, 5, 12}, {4, 5, 2, 5, 2, 5, 51}});
+  CHECK_THROWS_WITH(run_vsdm(model, unit_ball({{12}, {51}}), quick_options()), Catch::Contains("touches structure 12"));
+}
+
+TEST_CASE("vsdm pipeline refuses a non-genus-0 organ", "[vsdm_pipeline]") {
+  CubeMeshOptions c;
+  c.n = 6;
+  c.keep_cell = [](int i, int j, int) { return !(i >= 2 && i <= 3 && j >= 2 && j <= 3); };  // a tunnel along z
+  const TetMesh torus = make_cube_mesh(c);
+  CHECK_THROWS_WITH(run_vsdm(torus, unit_ball({}), quick_options()), Catch::Contains("cannot be mapped to a ball"));
+}
+
+TEST_CASE("vsdm pipeline refuses given inner ellipsoids that do not fit", "[vsdm_pipeline]") {
+  const TetMesh model = block_model(8, {{1, 2, 2, 4, 2, 5, 12}, {5, 6, 3, 5, 2, 5, 51}});
+  VolumeTargetSpec spec = unit_ball({{12}, {51}});
+  for (InnerTargetSpec& in : spec.inner) {
+    in.automatic = false;
+    in.pose.axes = {0.4, 0.3, 0.3};
+  }
+  spec.inner[0].pose.centre = {-0.2, 0, 0};
+  spec.inner[1].pose.centre = {0.2, 0, 0};  // overlaps the first
+  CHECK_THROWS_WITH(run_vsdm(model, spec, quick_options()), Catch::Contains("do not fit"));
+  spec.inner[0].pose.centre = {-0.8, 0, 0};  // reaches out of the ball
+  spec.inner[1].pose.centre = {0.45, 0, 0};
+  CHECK_THROWS_WITH(run_vsdm(model, spec, quick_options()), Catch::Contains("inside the outer target"));
+}
+
+TEST_CASE("vsdm pipeline refuses a model with an inverted tet", "[vsdm_pipeline]") {
+  TetMesh model = block_model(6, {});
+  const std::vector<Triangle> b = MeshTopology::build(model).boundary_triangles();
+  glue_tet(model, b[0], -0.05, 1);
+  CHECK_THROWS_WITH(run_vsdm(model, unit_ball({}), quick_options()), Catch::Contains("untangle"));
+}
+
+TEST_CASE("vsdm pipeline maps onto a given ellipsoid at any position and scale", "[vsdm_pipeline]") {
+  const TetMesh model = block_model(6, {{2, 3, 2, 3, 2, 3, 12}});
+  VolumeTargetSpec spec = unit_ball({{12}});
+  spec.sphere = false;
+  spec.outer.centre = {100, -50, 7};
+  spec.outer.axes = {80, 60, 50};
+  const VsdmResult r = run_vsdm(model, spec, quick_options());
+  CHECK(r.alignment.to == spec.outer.centre);
+  REQUIRE(r.all_positive);
+  const std::unique_ptr<TargetSurface> outer = make_outer_target(spec);
+  const MeshTopology topo = MeshTopology::build(model);
+  const VertexClasses vc = classify_vertices(model, topo, {{12}});
+  for (std::size_t v = 0; v < model.points.size(); ++v)
+    if (vc.cls[v] == VertexClass::Oms) CHECK(outer->distance(r.mapped.points[v]) <= 1e-9 * 80);
+  // e_d in the model's units (the cube has size 1, the target ~100).
+  REQUIRE(r.table.e_d.size() == 1);
+  CHECK(r.table.e_d[0].e_d < 0.1);
+}
+
+TEST_CASE("outside tets with four vertices on a structure's surface are counted", "[vsdm_pipeline]") {
+  // A convex block has none; a C-shaped one has them in its gap: the cells
+  // between its two arms touch the structure on both sides.
+  // Independent rule: a vertex is on the structure's surface when it is in
+  // a tet of the structure and in a tet outside it (the block does not
+  // reach the boundary).
+  auto direct = [](const TetMesh& m) {
+    std::vector<std::uint8_t> in(m.points.size(), 0), out(m.points.size(), 0);
+    for (std::size_t t = 0; t < m.tets.size(); ++t)
+      for (const std::int32_t v : m.tets[t]) (m.labels[t] == 12 ? in : out)[v] = 1;
+    std::size_t n = 0;
+    for (std::size_t t = 0; t < m.tets.size(); ++t) {
+      if (m.labels[t] == 12) continue;
+      bool all = true;
+      for (const std::int32_t v : m.tets[t]) all = all && in[v] && out[v];
+      n += all;
+    }
+    return n;
+  };
+  const TetMesh convex = block_model(6, {{2, 3, 2, 3, 2, 3, 12}});
+  CHECK(vsdm::find_chords(convex, MeshTopology::build(convex), {{12}}).four_ims_outside == std::vector<std::size_t>{0});
+  CHECK(direct(convex) == 0);
+  const TetMesh c = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
+  const std::vector<std::size_t> n = vsdm::find_chords(c, MeshTopology::build(c), {{12}}).four_ims_outside;
+  CHECK(n[0] >= 24);  // at least the 6 tets of each of the 4 gap cells
+  CHECK(n[0] == direct(c));
+}
+
+TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the best attempt is kept",
+          "[vsdm_pipeline]") {
+  // The C-shaped structure: tets in its gap have four IMS vertices, so v7
+  // cannot repair them all and every attempt runs.
+  const TetMesh model = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
+  const VolumeTargetSpec spec = unit_ball({{12}});
+  VsdmOptions o = quick_options();
+  o.inner_attempts = 3;
+  std::vector<std::string> names;
+  std::vector<std::size_t> bad;
+  std::vector<std::vector<Point3>> points;
+  o.on_stage = [&](const VsdmStage& st, const TetMesh& m) {
+    names.push_back(st.name);
+    bad.push_back(st.census.zero + st.census.negative);
+    points.push_back(m.points);
+    // The census of the stage is the census of what it left.
+    const vsdm::Census c = vsdm::exact_census(m);
+    CHECK(c.zero + c.negative == bad.back());
+  };
+  const VsdmResult r = run_vsdm(model, spec, o);
+  std::vector<std::size_t> v5, v7;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == "v5") v5.push_back(i);
+    if (names[i] == "v7") v7.push_back(i);
+  }
+  REQUIRE(!v7.empty());
+  REQUIRE(bad[v7[0]] > 0);  // the first attempt fails here, or this test tests nothing
+  // Three attempts unless one certified; each starts from the state after v4.
+  const std::size_t i4 = static_cast<std::size_t>(std::find(names.begin(), names.end(), "v4") - names.begin());
+  std::size_t best = SIZE_MAX;
+  for (std::size_t a = 0; a < v5.size(); ++a) {
+    best = std::min(best, bad[v7[a]]);
+    CHECK(names[v5[a] + 1] == "v6");
+    CHECK(names[v5[a] + 2] == "v7");
+  }
+  CHECK((v5.size() == 3 || bad[v7[v5.size() - 1]] == 0));
+  CHECK(v5.size() >= 2);
+  // Attempts differ (other mSDM seeds) but start alike: the PCA targets
+  // after v4 are the same.
+  CHECK(points[v5[0]] != points[v5[1]]);
+  // What v8 starts from is the best attempt's v7 (restored when an earlier
+  // attempt was better: then a last "v7" entry holds it).
+  const std::size_t i8 = names.size() - 1;
+  REQUIRE(names[i8] == "v8");
+  CHECK(names[i8 - 1] == "v7");
+  CHECK(bad[i8 - 1] == best);
+  bool from_an_attempt = false;
+  for (std::size_t a = 0; a < v5.size(); ++a) from_an_attempt |= points[v7[a]] == points[i8 - 1] && bad[v7[a]] == best;
+  CHECK(from_an_attempt);
+  CHECK(i4 < v5[0]);
+  CHECK(!r.all_positive);  // and it says so, naming the tool that removes the cause
+  CHECK(r.chords.four_ims_outside[0] >= 24);
+  CHECK(r.failure.find("vsdm split-chords removes them") != std::string::npos);
+  bool noted = false;
+  for (const std::string& n : r.stages.front().notes) noted |= n.find("vsdm split-chords") != std::string::npos;
+  CHECK(noted);
+  // One attempt: one v5.
+  VsdmOptions one = quick_options();
+  one.inner_attempts = 1;
+  std::size_t n5 = 0;
+  one.on_stage = [&](const VsdmStage& st, const TetMesh&) { n5 += st.name == "v5"; };
+  run_vsdm(model, spec, one);
+  CHECK(n5 == 1);
+}

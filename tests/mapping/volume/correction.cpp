@@ -1,0 +1,107 @@
+// mapping/volume/correction.h: Correction method 1 against the rational oracle.
+#include "mapping/volume/correction.h"
+
+#include <cstring>
+
+#include <catch2/catch.hpp>
+
+#include "tests/support/exact_oracle.h"
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/topology.h"
+
+using vsdm::TetMesh;
+
+namespace {
+
+std::vector<std::uint8_t> boundary_fixed(const TetMesh& m) {
+  const vsdm::MeshTopology t = vsdm::MeshTopology::build(m);
+  std::vector<std::uint8_t> f(m.points.size(), 0);
+  for (std::size_t v = 0; v < m.points.size(); ++v) f[v] = t.on_boundary(static_cast<std::int32_t>(v));
+  return f;
+}
+
+std::size_t oracle_non_positive(const TetMesh& m) {
+  std::size_t n = 0;
+  for (const vsdm::Tet& k : m.tets)
+    n += vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) !=
+         vsdm::Sign::Positive;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("a tangled cube is untangled, the boundary stays bit-identical", "[correction]") {
+  for (std::uint64_t seed : {1u, 2u}) {
+    vsdm::CubeMeshOptions o;
+    o.n = 8;
+    o.jitter = 0.7;
+    o.seed = seed;
+    TetMesh m = vsdm::make_cube_mesh(o);
+    const TetMesh input = m;
+    const std::size_t tangled = oracle_non_positive(m);
+    REQUIRE(tangled > m.tets.size() / 20);  // more than 5% inverted
+    vsdm::CorrectionOptions opt;
+    opt.fixed = boundary_fixed(m);
+    std::vector<std::size_t> history;
+    opt.progress = [&](const vsdm::CorrectionProgress& p) { history.push_back(p.non_positive); };
+    const vsdm::CorrectionReport r = vsdm::correct_inversions(m, opt);
+    CHECK(r.before.negative + r.before.zero == tangled);
+    CHECK(r.success());
+    CHECK(oracle_non_positive(m) == 0);
+    CHECK(r.undone_moves == 0);
+    CHECK(r.vertex_moves > 0);
+    for (std::size_t i = 1; i < history.size(); ++i) CHECK(history[i] <= history[i - 1]);
+    for (std::size_t v = 0; v < m.points.size(); ++v)
+      if (opt.fixed[v]) REQUIRE(std::memcmp(&m.points[v], &input.points[v], sizeof(vsdm::Point3)) == 0);
+    CHECK(m.tets == input.tets);
+    CHECK(m.labels == input.labels);
+  }
+}
+
+TEST_CASE("a tet with four fixed vertices is reported, not hidden", "[correction]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 3;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  const std::size_t glued = vsdm::glue_tet(m, topo.boundary_triangles()[0], -0.1, 1);
+  vsdm::CorrectionOptions opt;
+  opt.fixed = boundary_fixed(m);
+  const vsdm::CorrectionReport r = vsdm::correct_inversions(m, opt);
+  CHECK_FALSE(r.success());
+  CHECK(r.after.negative == 1);
+  CHECK(r.after.negative_ids == std::vector<std::int32_t>{static_cast<std::int32_t>(glued)});
+  REQUIRE(r.stuck.size() == 1);
+  CHECK(r.stuck[0].tets_all_fixed == 1);
+  CHECK(r.stuck[0].free_vertices == 0);
+}
+
+TEST_CASE("freeing the apex lets method 1 fix the glued tet", "[correction]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 3;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  vsdm::glue_tet(m, topo.boundary_triangles()[0], -0.1, 1);
+  vsdm::CorrectionOptions opt;
+  opt.fixed = boundary_fixed(m);
+  opt.fixed.back() = 0;  // the apex is free (its kernel is the open side of the face)
+  const vsdm::CorrectionReport r = vsdm::correct_inversions(m, opt);
+  CHECK(r.success());
+  CHECK(oracle_non_positive(m) == 0);
+  CHECK(r.vertex_moves == 1);
+}
+
+TEST_CASE("a clean mesh is left alone", "[correction]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 3;
+  o.jitter = 0.1;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  const TetMesh input = m;
+  vsdm::CorrectionOptions opt;
+  opt.fixed = boundary_fixed(m);
+  const vsdm::CorrectionReport r = vsdm::correct_inversions(m, opt);
+  CHECK(r.success());
+  CHECK(r.rounds == 0);
+  CHECK(m.points == input.points);
+  opt.fixed.pop_back();
+  CHECK_THROWS_AS(vsdm::correct_inversions(m, opt), std::invalid_argument);
+}

@@ -1,0 +1,31 @@
+#pragma once
+// The independent oracle of the kernel tests: det(b-a, c-a, d-a) in GMP
+// rationals. Every finite double converts to mpq exactly, so this sign is
+// the truth the filtered predicates must reproduce.
+
+#include <gmpxx.h>
+
+#include "kernel/exact/sign.h"
+#include "kernel/mesh/tet_mesh.h"
+
+namespace vsdm::test {
+
+/// det(b-a, c-a, d-a), six times the tet's signed volume, exactly.
+inline mpq_class rational_det(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  mpq_class m[3][3];
+  for (int i = 0; i < 3; ++i) {
+    const mpq_class ai(a[i]);
+    m[0][i] = mpq_class(b[i]) - ai;
+    m[1][i] = mpq_class(c[i]) - ai;
+    m[2][i] = mpq_class(d[i]) - ai;
+  }
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+inline Sign rational_orientation(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  const int s = sgn(rational_det(a, b, c, d));
+  return s > 0 ? Sign::Positive : s < 0 ? Sign::Negative : Sign::Zero;
+}
+
+}  // namespace vsdm::test
