@@ -50,7 +50,7 @@ vsdm_add_fuzzer(fuzz_census vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 vsdm_add_fuzzer(fuzz_chords vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # Kernel regions of link polyhedra against a rational vertex-enumeration oracle.
 vsdm_add_fuzzer(fuzz_link_kernel vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-vsdm_add_fuzzer(fuzz_inr vsdm_organ)
+vsdm_add_fuzzer(fuzz_inr vsdm_io)
 vsdm_add_fuzzer(fuzz_surface_io vsdm_io)
 vsdm_add_fuzzer(fuzz_json vsdm_io)
 # The surface predicates (ray crossings, radial-bijection certificate) against GMP rationals.

@@ -24,6 +24,9 @@ add_library(vsdm_io
   json/json_reader.cpp
   # image/: label images (INR, .inr.gz)
   image/label_image.cpp
+  # organ/, the part without CGAL: segmentation repairs (vsdm_organ has the rest)
+  organ/voxel_repair.cpp     # digital topology and the mask repairs
+  organ/organ_image.cpp      # the organ and structures: labels, repairs, crop
 )
 target_include_directories(vsdm_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_io PUBLIC vsdm_kernel)
@@ -31,13 +34,11 @@ find_package(ZLIB REQUIRED)
 target_link_libraries(vsdm_io PRIVATE ZLIB::ZLIB)
 
 # vsdm_organ (io/organ/): organ models from segmentation images and the
-# built-in phantom: the segmentation repairs, CGAL Mesh_3 and the model
-# assembly. Mesh_3 translation units are heavy (about 50 s and 3 GB each):
-# image_mesher.cpp is the only one; a binary that links this library but
-# not the mesher pulls only the repairs' objects.
+# built-in phantom: CGAL Mesh_3 and the model assembly (the repairs, which
+# need no CGAL, are in vsdm_io so that a reader's fuzz build never compiles
+# Mesh_3). Mesh_3 translation units are heavy (about 50 s and 3 GB each):
+# image_mesher.cpp is the only one.
 add_library(vsdm_organ
-  organ/voxel_repair.cpp     # digital topology and the mask repairs
-  organ/organ_image.cpp      # the organ and structures: labels, repairs, crop
   organ/image_mesher.cpp     # CGAL Mesh_3: the only translation unit that instantiates it
   organ/phantom.cpp
   organ/organ_model.cpp
