@@ -1,6 +1,7 @@
 #include "kernel/link/kernel_polytope.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace vsdm {
@@ -116,9 +117,34 @@ bool clip(const FlatPolytope& in, const Plane& pl, int id, double tol, FlatPolyt
   return true;
 }
 
-}  // namespace
+// The plane n . p >= d (|n| = 1) of a half-space; false when its face is
+// degenerate (its open half-space is empty).
+bool unit_plane(const HalfSpace3& h, Plane& pl) {
+  const double u[3] = {h.b[0] - h.a[0], h.b[1] - h.a[1], h.b[2] - h.a[2]};
+  const double v[3] = {h.c[0] - h.a[0], h.c[1] - h.a[1], h.c[2] - h.a[2]};
+  pl = Plane{{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]}, 0.0};
+  const double len = std::sqrt(pl.n[0] * pl.n[0] + pl.n[1] * pl.n[1] + pl.n[2] * pl.n[2]);
+  if (!(len > 0) || !std::isfinite(len)) return false;
+  for (double& x : pl.n) x /= len;
+  pl.d = dot(pl.n, h.a);
+  return true;
+}
 
-ApproxPolytope approx_kernel_polytope(const std::vector<HalfSpace3>& hs, const Box3& box, bool* touches_box) {
+// The planes of all half-spaces; false when a face is degenerate (then the
+// open kernel is empty).
+bool unit_planes(const std::vector<HalfSpace3>& hs, std::vector<Plane>& planes) {
+  planes.clear();
+  Plane pl;
+  for (const HalfSpace3& h : hs) {
+    if (!unit_plane(h, pl)) return false;
+    planes.push_back(pl);
+  }
+  return true;
+}
+
+// The box clipped by every plane, into `cur`.
+void clip_box(const std::vector<Plane>& planes, const Box3& box, FlatPolytope& cur, FlatPolytope& next,
+              std::vector<Point3>& cap, std::vector<double>& side) {
   const Point3& lo = box.lo;
   const Point3& hi = box.hi;
   const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
@@ -132,38 +158,156 @@ ApproxPolytope approx_kernel_polytope(const std::vector<HalfSpace3>& hs, const B
       {c[0], c[1], c[5], c[4]}, {c[2], c[6], c[7], c[3]},  // y = lo, y = hi
       {c[0], c[2], c[3], c[1]}, {c[4], c[5], c[7], c[6]},  // z = lo, z = hi
   };
-  // Scratch buffers reused across calls: this runs once per vertex.
-  thread_local FlatPolytope cur, next;
-  thread_local std::vector<Point3> cap;
-  thread_local std::vector<double> side;
   cur.clear();
   for (int f = 0; f < 6; ++f) {
     for (const Point3& p : sides[f]) cur.pts.push_back(p);
     cur.close_face(-1 - f);
   }
-  for (std::size_t i = 0; i < hs.size() && cur.faces() > 0; ++i) {
-    const HalfSpace3& h = hs[i];
-    const double u[3] = {h.b[0] - h.a[0], h.b[1] - h.a[1], h.b[2] - h.a[2]};
-    const double v[3] = {h.c[0] - h.a[0], h.c[1] - h.a[1], h.c[2] - h.a[2]};
-    Plane pl{{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]}, 0.0};
-    const double len = std::sqrt(pl.n[0] * pl.n[0] + pl.n[1] * pl.n[1] + pl.n[2] * pl.n[2]);
-    if (!(len > 0) || !std::isfinite(len)) {
-      // A degenerate face: its open half-space is empty (orientation is zero
-      // everywhere), so the open kernel is empty. The closed one is all space;
-      // the exact path decides. Here: nothing to propose.
-      cur.clear();
-      break;
-    }
-    for (double& x : pl.n) x /= len;
-    pl.d = dot(pl.n, h.a);
-    if (clip(cur, pl, static_cast<int>(i), tol, next, cap, side)) std::swap(cur, next);
-  }
+  for (std::size_t i = 0; i < planes.size() && cur.faces() > 0; ++i)
+    if (clip(cur, planes[i], static_cast<int>(i), tol, next, cap, side)) std::swap(cur, next);
+}
+
+}  // namespace
+
+ApproxPolytope approx_kernel_polytope(const std::vector<HalfSpace3>& hs, const Box3& box, bool* touches_box) {
+  // Scratch buffers reused across calls: this runs once per vertex.
+  thread_local FlatPolytope cur, next;
+  thread_local std::vector<Point3> cap;
+  thread_local std::vector<double> side;
+  thread_local std::vector<Plane> planes;
+  cur.clear();
+  // A degenerate face: its open half-space is empty (orientation is zero
+  // everywhere), so the open kernel is empty. The closed one is all space;
+  // the exact path decides. Here: nothing to propose.
+  if (unit_planes(hs, planes)) clip_box(planes, box, cur, next, cap, side);
   ApproxPolytope out;
   out.pts = cur.pts;
   out.start = cur.start;
   if (touches_box)
     *touches_box = std::any_of(cur.source.begin(), cur.source.end(), [](int s) { return s < 0; }) && !out.empty();
   return out;
+}
+
+namespace {
+
+// Solves the 4 x 4 system m x = r by Gaussian elimination with partial
+// pivoting; false when m is (numerically) singular.
+bool solve4(double m[4][4], double r[4], double x[4]) {
+  for (int c = 0; c < 4; ++c) {
+    int piv = c;
+    for (int i = c + 1; i < 4; ++i)
+      if (std::fabs(m[i][c]) > std::fabs(m[piv][c])) piv = i;
+    if (!(std::fabs(m[piv][c]) > 1e-300)) return false;
+    if (piv != c) {
+      for (int k = 0; k < 4; ++k) std::swap(m[c][k], m[piv][k]);
+      std::swap(r[c], r[piv]);
+    }
+    for (int i = c + 1; i < 4; ++i) {
+      const double f = m[i][c] / m[c][c];
+      for (int k = c; k < 4; ++k) m[i][k] -= f * m[c][k];
+      r[i] -= f * r[c];
+    }
+  }
+  for (int c = 3; c >= 0; --c) {
+    double v = r[c];
+    for (int k = c + 1; k < 4; ++k) v -= m[c][k] * x[k];
+    x[c] = v / m[c][c];
+  }
+  return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]) && std::isfinite(x[3]);
+}
+
+}  // namespace
+
+ApproxMaximin approx_maximin_point(const std::vector<HalfSpace3>& hs, const Box3& box) {
+  // The LP of exact_lp.h in binary64, over x = (p, t): maximise t subject to
+  // rows a_j . x >= b_j: n_i . p - t >= d_i (unit n_i), the box, t <= span.
+  // Active-set primal simplex: a vertex is 4 tight rows; leave the first
+  // row whose multiplier says t grows off it, enter the first row the
+  // step reaches (Bland's rule: no cycling on the many planes through one
+  // point that every link has). Bounded by the box and t <= span.
+  thread_local std::vector<Plane> planes;
+  thread_local std::vector<std::array<double, 5>> rows;  // a (4), b
+  ApproxMaximin r;
+  planes.clear();
+  Plane pl;
+  for (const HalfSpace3& h : hs)
+    if (unit_plane(h, pl)) planes.push_back(pl);
+  double span = 0;
+  for (int k = 0; k < 3; ++k) span = std::max(span, box.hi[k] - box.lo[k]);
+  r.point = {0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1]), 0.5 * (box.lo[2] + box.hi[2])};
+  const auto margin = [&](const Point3& p) {
+    double m = INFINITY;
+    for (const Plane& q : planes) m = std::min(m, dot(q.n, p) - q.d);
+    return m;
+  };
+  if (planes.empty() || !(span > 0)) {
+    r.margin = planes.empty() ? INFINITY : margin(r.point);
+    return r;
+  }
+  rows.clear();
+  for (int k = 0; k < 3; ++k) {
+    std::array<double, 5> lo{0, 0, 0, 0, box.lo[k]}, hi{0, 0, 0, 0, -box.hi[k]};
+    lo[k] = 1;
+    hi[k] = -1;
+    rows.push_back(lo);
+    rows.push_back(hi);
+  }
+  rows.push_back({0, 0, 0, -1, -span});
+  for (const Plane& q : planes) rows.push_back({q.n[0], q.n[1], q.n[2], -1, q.d});
+  const std::size_t nrows = rows.size();
+  const auto value = [&](std::size_t j, const double* x) {
+    const auto& a = rows[j];
+    return a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3];
+  };
+  // Start: the corner box.lo, t as large as every row allows.
+  double x[4] = {box.lo[0], box.lo[1], box.lo[2], span};
+  std::size_t basis[4] = {0, 2, 4, 6};  // p_k >= lo_k, and t <= span
+  for (std::size_t j = 7; j < nrows; ++j) {
+    const double allowed = value(j, x) + x[3] - rows[j][4];  // n . p - d
+    if (allowed < x[3]) {
+      x[3] = allowed;
+      basis[3] = j;
+    }
+  }
+  const double tol = 1e-13 * span;
+  for (int it = 0; it < 500; ++it) {
+    r.work += nrows;
+    // Multipliers y: A_B^T y = c (c = e_t); optimal when y <= 0.
+    double m[4][4], rhs[4] = {0, 0, 0, 1}, y[4];
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 4; ++k) m[k][i] = rows[basis[i]][k];
+    if (!solve4(m, rhs, y)) break;
+    int leave = -1;
+    for (int i = 0; i < 4; ++i)
+      if (y[i] > 1e-12 && (leave < 0 || basis[i] < basis[leave])) leave = i;
+    if (leave < 0) break;  // optimal
+    // Direction d: A_B d = e_leave (the leaving row loosens, the others stay).
+    double m2[4][4], e[4] = {0, 0, 0, 0}, d[4];
+    e[leave] = 1;
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 4; ++k) m2[i][k] = rows[basis[i]][k];
+    if (!solve4(m2, e, d)) break;
+    double step = INFINITY;
+    std::size_t enter = nrows;
+    for (std::size_t j = 0; j < nrows; ++j) {
+      if (j == basis[0] || j == basis[1] || j == basis[2] || j == basis[3]) continue;
+      const double ad = value(j, d);
+      if (!(ad < -1e-15)) continue;
+      const double slack = std::max(0.0, value(j, x) - rows[j][4]);
+      const double s = slack / -ad;
+      if (s < step - tol || (s <= step + tol && j < enter)) {
+        step = std::min(step, s);
+        enter = j;
+      }
+    }
+    if (enter == nrows) break;  // unbounded cannot happen (box, t <= span)
+    for (int k = 0; k < 4; ++k) x[k] += step * d[k];
+    basis[leave] = enter;
+  }
+  r.point = {std::min(box.hi[0], std::max(box.lo[0], x[0])), std::min(box.hi[1], std::max(box.lo[1], x[1])),
+             std::min(box.hi[2], std::max(box.lo[2], x[2]))};
+  r.margin = margin(r.point);
+  return r;
 }
 
 double approx_volume_centroid(const ApproxPolytope& p, Point3& centroid) {

@@ -23,6 +23,20 @@ struct ApproxPolytope {
 /// tolerance). touches_box: whether a face of the original box survives.
 ApproxPolytope approx_kernel_polytope(const std::vector<HalfSpace3>& hs, const Box3& box, bool* touches_box = nullptr);
 
+/// The binary64 twin of the exact LP of exact_lp.h: a point of the box
+/// that (approximately) maximises the smallest distance n_i . p - d_i over
+/// the half-spaces (unit normals): the LP of exact_lp.h solved in binary64
+/// by an active-set simplex. For an empty kernel it is the least-violating
+/// position, for a thin one a point deep inside: a proposal, never a
+/// decision (exact orientation tests accept or reject it). Degenerate faces
+/// are left out (no position helps them).
+struct ApproxMaximin {
+  Point3 point{0, 0, 0};
+  double margin = 0.0;      ///< the smallest distance at `point` (binary64; > 0: probably inside)
+  std::size_t work = 0;     ///< rows visited (simplex iterations times rows): the work done
+};
+ApproxMaximin approx_maximin_point(const std::vector<HalfSpace3>& hs, const Box3& box);
+
 /// Volume and volume centroid of a polytope (binary64); volume 0 for an
 /// empty or degenerate one.
 double approx_volume_centroid(const ApproxPolytope& p, Point3& centroid);

@@ -74,8 +74,11 @@ struct KernelStats {
   std::size_t calls = 0;
   std::size_t hint_accepted = 0;     ///< a caller's hint point was inside
   std::size_t fast_path = 0;         ///< the fast path's point was certified
+  std::size_t approx_lp = 0;         ///< the binary64 maximin ran (find_kernel_point)
   std::size_t exact_lp = 0;          ///< the exact LP ran
   std::size_t interior = 0, thin = 0, flat = 0, empty = 0;
+  std::size_t no_point = 0;          ///< find_kernel_point certified nothing (no exact decision made)
+  std::size_t work = 0;              ///< work units (see kernel_work_units)
 };
 
 /// Sign of the worst half-space at p: Positive iff p is strictly inside all
@@ -104,5 +107,40 @@ struct KernelOptions {
 /// std::invalid_argument for non-finite coordinates or an inverted box.
 KernelResult analyze_kernel(const std::vector<HalfSpace3>& hs, const Box3& box, const KernelOptions& options = {},
                             KernelStats* stats = nullptr);
+
+/// The work of a kernel search, in units that do not depend on the machine
+/// (a unit is about 0.1 us of one core of the development machine, measured
+/// on the links of jittered cubes; docs/untangle.md): one per exact
+/// orientation test of a point against a half-space and per row of a
+/// binary64 simplex iteration, kClipWorkPerPlane per half-space clipped
+/// from the binary64 polytope, kExactLpWorkPerRow per row of an exact LP
+/// (CGAL's QP solver over Gmpzf).
+constexpr std::size_t kClipWorkPerPlane = 50;
+constexpr std::size_t kExactLpWorkPerRow = 1000;
+
+/// What find_kernel_point found.
+struct KernelPoint {
+  bool certified = false;        ///< `point` is strictly inside every half-space and in the box (exact)
+  Point3 point{0, 0, 0};
+  bool point_is_centroid = false;
+  /// The binary64 maximin point (approx_maximin_point, or the exact LP's
+  /// optimum when that ran): the least-violating position when nothing is
+  /// certified. A proposal, never certified by itself.
+  Point3 least_violating{0, 0, 0};
+  double margin_approx = 0.0;    ///< its smallest distance to the planes (binary64)
+  bool used_exact_lp = false;
+  std::size_t work = 0;          ///< work units spent
+};
+
+/// A certified point of K within the box, float first (Correction methods 1
+/// and 2, where a point matters and an exact decision does not): the hints,
+/// the binary64 polytope's centroid and vertex average, then the binary64
+/// maximin point; the exact LP runs only when that maximin margin is not
+/// clearly negative (K may have interior no binary64 proposal hit), to find
+/// a point to certify. Every point returned as certified passed exact
+/// orientation tests; an uncertified result decides nothing about K (use
+/// analyze_kernel for that). Same input checks as analyze_kernel.
+KernelPoint find_kernel_point(const std::vector<HalfSpace3>& hs, const Box3& box, const KernelOptions& options = {},
+                              KernelStats* stats = nullptr);
 
 }  // namespace vsdm

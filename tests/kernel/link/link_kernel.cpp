@@ -142,3 +142,79 @@ TEST_CASE("agrees with the rational vertex-enumeration oracle", "[link_kernel]")
   CHECK(kinds[static_cast<int>(KernelKind::Empty)] > 20);
   CHECK(kinds[static_cast<int>(KernelKind::Flat)] > 20);
 }
+
+TEST_CASE("find_kernel_point: certified points are inside by the rational oracle, empty kernels give none",
+          "[link_kernel]") {
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> count(1, 7);
+  int certified = 0, empty = 0, interior = 0;
+  for (int it = 0; it < 400; ++it) {
+    std::vector<HalfSpace3> hs;
+    const int m = count(rng);
+    for (int i = 0; i < m; ++i) {
+      HalfSpace3 h;
+      for (Point3* p : {&h.a, &h.b, &h.c})
+        for (double& x : *p) x = u(rng);
+      if (it % 2 == 1 && i > 0) h.a = hs[0].a;  // planes through one point
+      hs.push_back(h);
+    }
+    const Box3 box{{-1, -1, -1}, {1, 1, 1}};
+    vsdm::KernelStats st;
+    const vsdm::KernelPoint r = vsdm::find_kernel_point(hs, box, {}, &st);
+    const KernelKind want = vsdm::test::oracle_kernel_kind(hs, box);
+    INFO("case " << it);
+    CHECK(st.work == r.work);
+    CHECK(r.work > 0);
+    if (r.certified) {
+      ++certified;
+      REQUIRE(vsdm::test::oracle_strictly_inside(hs, r.point));
+    }
+    if (want == KernelKind::Empty || want == KernelKind::Flat) {
+      ++empty;
+      REQUIRE_FALSE(r.certified);
+    }
+    // Random regions are fat: the float path finds a point in every one.
+    if (want == KernelKind::Interior) {
+      ++interior;
+      CHECK(r.certified);
+    }
+  }
+  CHECK(certified > 50);
+  CHECK(empty > 20);
+  CHECK(interior == certified);
+}
+
+TEST_CASE("find_kernel_point on a tangled cube: every certified point makes the ball positive", "[link_kernel]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 6;
+  o.jitter = 0.6;
+  vsdm::TetMesh m = vsdm::make_cube_mesh(o);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  int certified = 0, exact_lps = 0;
+  for (std::int32_t v = 0; v < static_cast<std::int32_t>(m.points.size()); ++v) {
+    if (topo.on_boundary(v)) continue;
+    const std::vector<HalfSpace3> hs = vsdm::link_halfspaces(m, topo, v);
+    const Box3 box = vsdm::link_box(m, topo, v);
+    const vsdm::KernelPoint r = vsdm::find_kernel_point(hs, box);
+    const KernelKind exact = vsdm::analyze_kernel(hs, box).kind;
+    exact_lps += r.used_exact_lp;
+    INFO("vertex " << v);
+    if (!r.certified) {
+      CHECK(exact != KernelKind::Interior);  // the float path misses no fat kernel here
+      continue;
+    }
+    ++certified;
+    CHECK(exact == KernelKind::Interior);
+    const Point3 old = m.points[v];
+    m.points[v] = r.point;
+    for (const std::int32_t t : topo.one_ball(v)) {
+      const vsdm::Tet& k = m.tets[t];
+      REQUIRE(vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) ==
+              vsdm::Sign::Positive);
+    }
+    m.points[v] = old;
+  }
+  CHECK(certified > 20);
+  CHECK(exact_lps < certified);  // the exact LP is the exception, not the rule
+}
