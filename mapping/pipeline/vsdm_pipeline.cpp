@@ -325,15 +325,27 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
       for (const Triangle& t : ims_tris_[k])
         for (const std::int32_t v : t) so.surface_of[v] = static_cast<std::int32_t>(k + 1);
     }
+  so.budget = opt_.correction_budget;
+  const double budget = static_cast<double>(so.budget.work);
   so.progress = [&](const SurfaceCorrectionProgress& p) {
-    progress(name, -1, "round " + std::to_string(p.round) + ": " + std::to_string(p.non_positive) + " non-positive");
+    std::string text = "round " + std::to_string(p.round) + (p.in_round ? (p.method1 ? " (method 1)" : " (method 2)") : "") +
+                       ": " + std::to_string(p.non_positive) + " non-positive";
+    if (budget > 0) text += ", " + fmt(100.0 * static_cast<double>(p.work) / budget, 2) + " % of the work budget";
+    progress(name, budget > 0 ? std::min(1.0, static_cast<double>(p.work) / budget) * 0.999 : -1, text);
   };
   const SurfaceCorrectionReport cr = correct_with_surfaces(r_.mapped, topo_, surfaces, so);
   st.moves = cr.surface_moves + cr.method1_moves;
   st.notes.push_back(std::to_string(cr.before.zero + cr.before.negative) + " -> " +
                      std::to_string(cr.after.zero + cr.after.negative) + " non-positive tets in " +
                      std::to_string(cr.rounds) + " rounds: " + std::to_string(cr.method1_moves) +
-                     " method-1 moves, " + std::to_string(cr.surface_moves) + " surface moves (method 2)");
+                     " method-1 moves, " + std::to_string(cr.surface_moves) + " surface moves (method 2); work " +
+                     fmt(static_cast<double>(cr.work) / 1e6) + " M units, stopped: " + to_string(cr.stop));
+  if (cr.stop == CorrectionStop::WorkBudget || cr.stop == CorrectionStop::TimeGuard)
+    st.notes.push_back(std::string(cr.stop == CorrectionStop::WorkBudget ? "the work budget (" : "the wall-clock guard (") +
+                       (cr.stop == CorrectionStop::WorkBudget ? fmt(budget / 1e6) + " M units"
+                                                              : fmt(so.budget.seconds) + " s") +
+                       ") ran out: the step hands on its best state, " +
+                       std::to_string(cr.after.zero + cr.after.negative) + " non-positive tets");
   for (const StuckCluster& c : cr.stuck)
     st.notes.push_back("left: " + std::to_string(c.tets.size()) + " tets (first " + std::to_string(c.tets[0]) + "), " +
                        std::to_string(c.free_vertices) + " free vertices, " + std::to_string(c.tets_all_fixed) +

@@ -47,6 +47,7 @@
 #include "mapping/surface/msdm.h"
 #include "mapping/metrics/surface_distance.h"
 #include "mapping/metrics/volume_distortion.h"
+#include "mapping/volume/correction.h"
 
 namespace vsdm {
 
@@ -98,6 +99,12 @@ struct VsdmOptions {
   /// with the fewest non-positive tets is kept (each is in the stage list).
   std::size_t inner_attempts = 3;
   MsdmOptions msdm;                  ///< v1 and v5 (seed and on_stage are set per call)
+  /// The work bound of each correction step (v3, and v7 per attempt):
+  /// machine-independent units (mapping/volume/correction.h), about 20 s of
+  /// one core here, and a wall-clock guard of last resort. A step that
+  /// spends it says so in its notes and hands on what it has (never more
+  /// non-positive tets than it got).
+  CorrectionBudget correction_budget{200'000'000, 120.0, 20'000'000};
   /// Progress: step name ("v1", ...), fraction of the step done (0..1, or
   /// -1 when unknown), a short text.
   std::function<void(const std::string&, double, const std::string&)> progress;

@@ -16,9 +16,9 @@ namespace {
 // of every tet, kept current as vertices move.
 class Corrector {
  public:
-  Corrector(TetMesh& mesh, const CorrectionOptions& opt)
-      : mesh_(mesh), opt_(opt), topo_(MeshTopology::build(mesh)), sign_(mesh.tets.size()),
-        moved_at_(mesh.points.size(), 0), failed_at_(mesh.points.size(), 0) {
+  Corrector(TetMesh& mesh, const CorrectionOptions& opt, CorrectionReport& rep)
+      : mesh_(mesh), opt_(opt), rep_(rep), topo_(MeshTopology::build(mesh)), sign_(mesh.tets.size()),
+        moved_at_(mesh.points.size(), 0), failed_at_(mesh.points.size(), 0), meter_(opt.budget) {
     for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
       sign_[t] = tet_orientation(mesh, t);
       if (sign_[t] != Sign::Positive) ++bad_;
@@ -27,11 +27,25 @@ class Corrector {
 
   std::size_t bad() const { return bad_; }
 
+  // The work spent: kernel searches and tet orientations (see
+  // CorrectionBudget).
+  std::size_t work() const { return rep_.kernel.work + orientations_; }
+
+  // Whether the budget is spent (or the wall-clock guard fired); also the
+  // heartbeat of long rounds.
+  bool out_of_budget() {
+    return meter_.spent(work(), [this] {
+      if (opt_.progress) opt_.progress({rep_.rounds + 1, bad_, round_moves_, work(), true});
+    });
+  }
+  const std::optional<CorrectionStop>& stopped() const { return meter_.stop(); }
+
   // One round over the free vertices of the non-positive tets (step v3).
   std::size_t round(CorrectionReport& rep) {
     const std::size_t bad_at_start = bad_;
+    round_moves_ = 0;
     std::size_t moves = vertex_round(rep);
-    if (bad_ > 0 && bad_ >= bad_at_start) moves += region_round(rep);
+    if (bad_ > 0 && bad_ >= bad_at_start && !out_of_budget()) moves += region_round(rep);
     return moves;
   }
 
@@ -39,15 +53,19 @@ class Corrector {
   // local optimum): relax the free vertices of a growing neighbourhood of
   // the cluster together, a few Jacobi sweeps of step v2's "centroid of the
   // polyhedron", and keep the result only when the neighbourhood has fewer
-  // non-positive tets, or as many with a larger smallest volume.
+  // non-positive tets, or as many with a larger smallest volume. Bounded:
+  // at most region_rings rings and max_region_vertices free vertices, and a
+  // non-positive tet inside a region that bought nothing is not a seed
+  // again in this round (its neighbourhood was just tried).
   std::size_t region_round(CorrectionReport& rep) {
     std::size_t moves = 0;
     std::vector<std::int32_t> seeds;
     for (std::size_t t = 0; t < sign_.size(); ++t)
       if (sign_[t] != Sign::Positive) seeds.push_back(static_cast<std::int32_t>(t));
-    std::vector<std::uint8_t> in_set(mesh_.points.size(), 0);
+    std::vector<std::uint8_t> in_set(mesh_.points.size(), 0), tried(mesh_.tets.size(), 0);
     for (std::int32_t t0 : seeds) {
-      if (sign_[t0] == Sign::Positive) continue;  // fixed by an earlier region
+      if (sign_[t0] == Sign::Positive || tried[t0]) continue;  // fixed, or inside a region tried already
+      if (out_of_budget()) break;
       std::vector<std::int32_t> set;
       for (std::int32_t v : mesh_.tets[t0])
         if (!opt_.fixed[v] && !in_set[v]) {
@@ -55,20 +73,26 @@ class Corrector {
           set.push_back(v);
         }
       bool fixed_it = false;
-      for (int ring = 1; ring <= 6 && !fixed_it && !set.empty(); ++ring) {
+      for (std::size_t ring = 1; ring <= opt_.region_rings && !fixed_it && !set.empty(); ++ring) {
         const std::size_t n = set.size();
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < n && set.size() < opt_.max_region_vertices; ++i)
           for (std::int32_t w : link_vertices(set[i]))
-            if (!opt_.fixed[w] && !in_set[w]) {
+            if (!opt_.fixed[w] && !in_set[w] && set.size() < opt_.max_region_vertices) {
               in_set[w] = 1;
               set.push_back(w);
             }
-        if (relax_set(set, false, rep) || relax_set(set, true, rep)) {
+        if (ring > 1 && set.size() == n) break;  // the region cannot grow: nothing new to try
+        if (out_of_budget()) break;
+        ++rep.region_attempts;
+        if (relax_set(set, false, rep) || (!out_of_budget() && relax_set(set, true, rep))) {
           ++moves;
+          ++round_moves_;
           ++rep.region_moves;
           fixed_it = sign_[t0] == Sign::Positive;
         }
       }
+      if (!fixed_it)
+        for (std::int32_t t : balls(set)) tried[t] = 1;
       for (std::int32_t v : set) in_set[v] = 0;
     }
     return moves;
@@ -93,6 +117,7 @@ class Corrector {
     const auto measure = [&](std::size_t& bad, double& vmin) {
       bad = 0;
       vmin = INFINITY;
+      orientations_ += touched.size();
       for (std::int32_t t : touched) {
         const Tet& k = mesh_.tets[t];
         bad += tet_orientation(mesh_, static_cast<std::size_t>(t)) != Sign::Positive;
@@ -105,13 +130,13 @@ class Corrector {
     measure(bad_before, vol_before);
     std::vector<Point3> old(set.size()), next(set.size());
     for (std::size_t i = 0; i < set.size(); ++i) old[i] = mesh_.points[set[i]];
-    for (int sweep = 0; sweep < 5; ++sweep) {
+    for (int sweep = 0; sweep < 5 && !out_of_budget(); ++sweep) {
       for (std::size_t i = 0; i < set.size(); ++i) {
         if (maximin) {
-          const KernelResult k = analyze_kernel(link_halfspaces(mesh_, topo_, set[i]), link_box(mesh_, topo_, set[i]),
-                                                {}, &rep.kernel);
-          if (k.kind == KernelKind::Interior) mesh_.points[set[i]] = k.point;
-          else if (k.used_exact_lp) mesh_.points[set[i]] = k.lp_point;
+          if (out_of_budget()) break;
+          const KernelPoint k = find_kernel_point(link_halfspaces(mesh_, topo_, set[i]), link_box(mesh_, topo_, set[i]),
+                                                  {}, &rep.kernel);
+          mesh_.points[set[i]] = k.certified ? k.point : k.least_violating;
           continue;
         }
         const std::vector<std::int32_t> link = link_vertices(set[i]);
@@ -119,6 +144,7 @@ class Corrector {
         for (std::int32_t w : link)
           for (int k = 0; k < 3; ++k) c[k] += mesh_.points[w][k] / static_cast<double>(link.size());
         next[i] = c;
+        orientations_ += link.size();
       }
       if (!maximin)
         for (std::size_t i = 0; i < set.size(); ++i) mesh_.points[set[i]] = next[i];
@@ -131,6 +157,7 @@ class Corrector {
         set_position(set[i], p);
       }
       for (std::int32_t t : touched) sign_[t] = tet_orientation(mesh_, static_cast<std::size_t>(t));
+      orientations_ += touched.size();
       bad_ = bad_ - bad_before + bad_after;
       return true;
     }
@@ -147,7 +174,10 @@ class Corrector {
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     std::size_t moves = 0;
+    const std::size_t moves_before = round_moves_;
     for (std::int32_t v : candidates) {
+      round_moves_ = moves_before + moves;
+      if (out_of_budget()) break;
       if (!ball_has_bad(v)) continue;  // fixed by an earlier move of this round
       if (try_move(v, rep)) {
         ++rep.vertex_moves;
@@ -157,7 +187,7 @@ class Corrector {
       // Not star-shaped: move the vertices of its polyhedron into their own
       // kernels, without moving v; then try v again.
       for (std::int32_t w : link_vertices(v)) {
-        if (opt_.fixed[w]) continue;
+        if (opt_.fixed[w] || out_of_budget()) continue;
         if (try_move(w, rep)) {
           ++rep.neighbour_moves;
           ++moves;
@@ -184,7 +214,7 @@ class Corrector {
       // Last resort: the centroid of the link vertices (the relaxation of
       // step v2) for v and its link, under the same acceptance rule.
       for (std::int32_t w : link_vertices(v))
-        if (!opt_.fixed[w] && try_relax(w)) {
+        if (!opt_.fixed[w] && !out_of_budget() && try_relax(w)) {
           ++rep.improving_moves;
           ++moves;
         }
@@ -193,6 +223,7 @@ class Corrector {
         ++moves;
       }
     }
+    round_moves_ = moves_before + moves;
     return moves;
   }
 
@@ -243,6 +274,7 @@ class Corrector {
       ns.push_back(tet_orientation(mesh_, static_cast<std::size_t>(t)));
       bad_after += ns.back() != Sign::Positive;
     }
+    orientations_ += ns.size();
     if (bad_after > allowed_bad) {
       mesh_.points[v] = old;
       return false;
@@ -263,8 +295,8 @@ class Corrector {
   // (binary64, a tie-breaker that lets a cluster unfold step by step; the
   // exact count never rises).
   bool try_improve(std::int32_t v) {
-    if (!last_.used_exact_lp || last_vertex_ != v) return false;
-    return try_position(v, last_.lp_point);
+    if (last_.certified || last_vertex_ != v) return false;
+    return try_position(v, last_.least_violating);
   }
 
   // Moves v to p when that leaves fewer non-positive tets around v, or as
@@ -305,9 +337,9 @@ class Corrector {
     const std::vector<HalfSpace3> hs = link_halfspaces(mesh_, topo_, v);
     KernelOptions ko;
     ko.hints = {mesh_.points[v]};
-    last_ = analyze_kernel(hs, link_box(mesh_, topo_, v), ko, &rep.kernel);
+    last_ = find_kernel_point(hs, link_box(mesh_, topo_, v), ko, &rep.kernel);
     last_vertex_ = v;
-    if (last_.kind != KernelKind::Interior) {
+    if (!last_.certified) {
       failed_at_[v] = ++clock_;
       return false;
     }
@@ -325,6 +357,7 @@ class Corrector {
 
   TetMesh& mesh_;
   const CorrectionOptions& opt_;
+  CorrectionReport& rep_;
   MeshTopology topo_;
   std::vector<Sign> sign_;
   std::size_t bad_ = 0;
@@ -332,9 +365,13 @@ class Corrector {
   // the clock at which K(v) was last found without interior (0: never).
   std::vector<std::uint64_t> moved_at_, failed_at_;
   std::uint64_t clock_ = 0;
-  KernelResult last_;             // the last kernel analysed, of last_vertex_
+  KernelPoint last_;              // the last kernel searched, of last_vertex_
   std::int32_t last_vertex_ = -1;
   std::vector<Sign> scratch_sign_;
+  // Budget state: tet orientations evaluated (work besides the kernels'),
+  // the moves of the current round so far, the meter.
+  std::size_t orientations_ = 0, round_moves_ = 0;
+  WorkMeter meter_;
 };
 
 }  // namespace
@@ -351,7 +388,8 @@ double min_ball_volume_approx(const TetMesh& mesh, const MeshTopology& topo, std
 std::vector<StuckCluster> stuck_clusters(const TetMesh& mesh, const MeshTopology& topo,
                                          const std::vector<std::int32_t>& bad_tets,
                                          const std::function<bool(std::int32_t)>& is_free,
-                                         const std::function<bool(std::int32_t)>& movable, KernelStats* stats) {
+                                         const std::function<bool(std::int32_t)>& movable, KernelStats* stats,
+                                         std::size_t max_analysed) {
   // Bad tets sharing a vertex are one cluster.
   UnionFind uf(bad_tets.size());
   std::vector<std::int32_t> owner(mesh.points.size(), -1);
@@ -375,12 +413,18 @@ std::vector<StuckCluster> stuck_clusters(const TetMesh& mesh, const MeshTopology
     if (all_fixed) ++c.tets_all_fixed;
   }
   std::vector<std::uint8_t> seen(mesh.points.size(), 0);
+  std::size_t analysed = 0;
   for (StuckCluster& c : out)
     for (std::int32_t t : c.tets)
       for (std::int32_t v : mesh.tets[t]) {
         if (!movable(v) || seen[v]) continue;
         seen[v] = 1;
         if (is_free(v)) ++c.free_vertices;
+        if (analysed >= max_analysed) {
+          ++c.kernel_unanalysed;
+          continue;
+        }
+        ++analysed;
         const KernelResult k = analyze_kernel(link_halfspaces(mesh, topo, v), link_box(mesh, topo, v), {}, stats);
         if (k.kind == KernelKind::Empty) ++c.kernel_empty;
         if (k.kind == KernelKind::Flat) ++c.kernel_flat;
@@ -389,26 +433,82 @@ std::vector<StuckCluster> stuck_clusters(const TetMesh& mesh, const MeshTopology
   return out;
 }
 
+WorkMeter::WorkMeter(const CorrectionBudget& budget) : budget_(budget), t0_(std::chrono::steady_clock::now()) {}
+
+double WorkMeter::seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+bool WorkMeter::spent(std::size_t work, const std::function<void()>& beat) {
+  // The wall clock is read once per this many work units.
+  constexpr std::size_t kTimeCheckWork = 1'000'000;
+  if (stop_) return true;
+  if (budget_.work > 0 && work >= budget_.work) {
+    stop_ = CorrectionStop::WorkBudget;
+    return true;
+  }
+  if (budget_.seconds > 0 && work - checked_at_ >= kTimeCheckWork) {
+    checked_at_ = work;
+    if (seconds() > budget_.seconds) {
+      stop_ = CorrectionStop::TimeGuard;
+      return true;
+    }
+  }
+  if (budget_.heartbeat > 0 && beat && work - beat_at_ >= budget_.heartbeat) {
+    beat_at_ = work;
+    beat();
+  }
+  return false;
+}
+
+const char* to_string(CorrectionStop s) {
+  switch (s) {
+    case CorrectionStop::Done: return "done";
+    case CorrectionStop::NoMoves: return "no moves";
+    case CorrectionStop::Patience: return "no progress";
+    case CorrectionStop::MaxRounds: return "round limit";
+    case CorrectionStop::WorkBudget: return "work budget spent";
+    case CorrectionStop::TimeGuard: return "wall-clock guard";
+  }
+  return "?";
+}
+
 CorrectionReport correct_inversions(TetMesh& mesh, const CorrectionOptions& opt) {
   if (opt.fixed.size() != mesh.points.size())
     throw std::invalid_argument("correct_inversions: fixed must have one entry per vertex");
   const auto t0 = std::chrono::steady_clock::now();
   CorrectionReport rep;
   rep.before = exact_census(mesh);
-  Corrector c(mesh, opt);
+  Corrector c(mesh, opt, rep);
   std::size_t best = c.bad(), stagnant = 0;
-  while (c.bad() > 0 && rep.rounds < opt.max_rounds && stagnant < opt.patience) {
+  rep.stop = CorrectionStop::Done;
+  while (c.bad() > 0) {
+    if (rep.rounds >= opt.max_rounds) {
+      rep.stop = CorrectionStop::MaxRounds;
+      break;
+    }
+    if (stagnant >= opt.patience) {
+      rep.stop = CorrectionStop::Patience;
+      break;
+    }
+    if (c.out_of_budget()) break;
     const std::size_t moves = c.round(rep);
     ++rep.rounds;
-    if (opt.progress) opt.progress({rep.rounds, c.bad(), moves});
+    if (opt.progress) opt.progress({rep.rounds, c.bad(), moves, c.work(), false});
     if (c.bad() < best) {
       best = c.bad();
       stagnant = 0;
     } else {
       ++stagnant;
     }
-    if (moves == 0) break;
+    if (c.stopped()) break;
+    if (moves == 0) {
+      rep.stop = CorrectionStop::NoMoves;
+      break;
+    }
   }
+  if (c.stopped()) rep.stop = *c.stopped();
+  rep.work = c.work();
   rep.after = exact_census(mesh);
   if (!rep.after.all_positive()) rep.stuck = c.stuck(rep.kernel);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

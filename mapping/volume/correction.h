@@ -16,6 +16,14 @@
 //     together, kept only if the neighbourhood gets better (extension)
 //   repeat until no non-positive tet is left or nothing improves
 //
+// Kernel points come float first (kernel/link/link_kernel.h,
+// find_kernel_point): binary64 proposals, accepted only by exact orientation
+// tests; the exact LP runs only to certify a point where the binary64
+// maximin says a kernel may have interior. Work is bounded
+// (CorrectionBudget, in machine-independent units) and regions are bounded
+// in rings and vertices; a run that spends its budget stops with what it
+// has, which is never worse than its input (the count below is monotone).
+//
 // Every position taken is certified strictly inside the kernel by exact
 // predicates, so every tet around a moved vertex is strictly positive after
 // the move: the number of non-positive tets never rises (each move is also
@@ -28,8 +36,10 @@
 // kernel's exact link geometry (kernel/link/link_kernel.h), which stays free of
 // policy.
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,8 +51,56 @@ namespace vsdm {
 
 struct CorrectionProgress {
   std::size_t round = 0;
-  std::size_t non_positive = 0;  ///< non-positive tets after the round
-  std::size_t moves = 0;         ///< vertex moves in the round
+  std::size_t non_positive = 0;  ///< non-positive tets after the round (during it: now)
+  std::size_t moves = 0;         ///< vertex moves in the round (so far)
+  std::size_t work = 0;          ///< work units spent so far (of the budget)
+  bool in_round = false;         ///< a heartbeat during a round, not its end
+};
+
+/// Why a run stopped.
+enum class CorrectionStop {
+  Done,         ///< no non-positive tet left (or none to begin with)
+  NoMoves,      ///< a round moved nothing
+  Patience,     ///< `patience` rounds without fewer non-positive tets
+  MaxRounds,    ///< max_rounds reached
+  WorkBudget,   ///< the work budget was spent
+  TimeGuard,    ///< the wall-clock guard fired (a last resort: results then depend on the machine)
+};
+const char* to_string(CorrectionStop s);
+
+/// Bounds on the work of one run. Work is counted in units that do not
+/// depend on the machine (kernel/link/link_kernel.h: about 0.1 us each on
+/// the development machine; one per tet orientation evaluated), so a run
+/// stops at the same place on every machine; the wall clock is only a last
+/// resort.
+struct CorrectionBudget {
+  /// Units for the whole run (0: unbounded); about ten million per second
+  /// of one core of the development machine (docs/untangle.md).
+  std::size_t work = 0;
+  /// Wall-clock guard in seconds (0: none). When it fires the run says so.
+  double seconds = 0.0;
+  /// A progress heartbeat (CorrectionProgress::in_round) every this many
+  /// units inside a round (0: none): no long round is silent.
+  std::size_t heartbeat = 20'000'000;  // about 2 s
+};
+
+/// Work accounting against a CorrectionBudget, shared by methods 1 and 2:
+/// the caller counts its work and asks spent() between steps.
+class WorkMeter {
+ public:
+  explicit WorkMeter(const CorrectionBudget& budget);
+  /// True once `work` reaches the budget or the wall-clock guard fires
+  /// (then stop() says which); otherwise calls `beat` (if any) every
+  /// budget.heartbeat units.
+  bool spent(std::size_t work, const std::function<void()>& beat = {});
+  const std::optional<CorrectionStop>& stop() const { return stop_; }
+  double seconds() const;
+
+ private:
+  CorrectionBudget budget_;
+  std::chrono::steady_clock::time_point t0_;
+  std::size_t checked_at_ = 0, beat_at_ = 0;
+  std::optional<CorrectionStop> stop_;
 };
 
 struct CorrectionOptions {
@@ -52,7 +110,13 @@ struct CorrectionOptions {
   std::size_t max_rounds = 200;
   /// Stop after this many rounds in a row without fewer non-positive tets.
   std::size_t patience = 20;
-  /// Called after every round (progress on long runs).
+  /// Region rounds: a stuck tet's neighbourhood grows ring by ring up to
+  /// this many rings and this many free vertices (the cost of a region is
+  /// its size times its sweeps).
+  std::size_t region_rings = 6;
+  std::size_t max_region_vertices = 96;
+  CorrectionBudget budget;
+  /// Called after every round and at every heartbeat (progress on long runs).
   std::function<void(const CorrectionProgress&)> progress;
 };
 
@@ -62,6 +126,7 @@ struct StuckCluster {
   std::size_t free_vertices = 0;       ///< free vertices among its tets
   std::size_t tets_all_fixed = 0;      ///< tets whose four vertices are fixed: method 1 cannot touch them
   std::size_t kernel_empty = 0, kernel_flat = 0, kernel_thin = 0;  ///< outcomes of its free vertices' kernels
+  std::size_t kernel_unanalysed = 0;   ///< movable vertices not analysed (beyond the report's bound)
 };
 
 struct CorrectionReport {
@@ -71,9 +136,12 @@ struct CorrectionReport {
   std::size_t neighbour_moves = 0;   ///< a link vertex moved into its kernel (v not star-shaped)
   std::size_t improving_moves = 0;   ///< least-violating moves (empty kernel, fewer bad tets around v)
   std::size_t region_moves = 0;      ///< neighbourhoods of stuck clusters relaxed together
+  std::size_t region_attempts = 0;   ///< neighbourhoods tried (each ring of each region)
   std::size_t undone_moves = 0;      ///< certified moves the touched-tet census refused (expected 0)
   std::size_t cached_kernels = 0;    ///< kernel analyses skipped: link unchanged since a failure
   KernelStats kernel;
+  std::size_t work = 0;              ///< work units spent (CorrectionBudget)
+  CorrectionStop stop = CorrectionStop::Done;
   std::vector<StuckCluster> stuck;   ///< what is left, and why
   double seconds = 0.0;
   bool success() const { return after.all_positive(); }
@@ -86,12 +154,14 @@ double min_ball_volume_approx(const TetMesh& mesh, const MeshTopology& topo, std
 /// Groups non-positive tets (ascending ids) into clusters sharing a vertex,
 /// and counts per cluster its free vertices (is_free), its tets with no
 /// free vertex, and the kernel outcome of each of its movable vertices
-/// (movable; every vertex counted once). Shared by methods 1 and 2.
+/// (movable; every vertex counted once, exact decisions by analyze_kernel,
+/// at most max_analysed of them: a report must not cost more than the run).
+/// Shared by methods 1 and 2.
 std::vector<StuckCluster> stuck_clusters(const TetMesh& mesh, const MeshTopology& topo,
                                          const std::vector<std::int32_t>& bad_tets,
                                          const std::function<bool(std::int32_t)>& is_free,
                                          const std::function<bool(std::int32_t)>& movable,
-                                         KernelStats* stats = nullptr);
+                                         KernelStats* stats = nullptr, std::size_t max_analysed = 400);
 
 /// Runs Correction method 1 in place. std::invalid_argument when `fixed` has
 /// the wrong size or an index is out of range (validate first).

@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "kernel/link/exact_lp.h"
 #include "kernel/link/kernel_polytope.h"
 #include "kernel/link/link_kernel.h"
 #include "kernel/exact/orientation.h"
@@ -120,6 +119,9 @@ class SurfaceCorrector {
 
   std::size_t shared() const { return shared_; }
   std::size_t descents() const { return descents_; }
+  std::size_t work() const { return work_; }
+  // The non-positive tets now (exact signs of the pass, current).
+  std::size_t bad_now() const { return static_cast<std::size_t>(std::count(bad_.begin(), bad_.end(), 1)); }
 
   bool fixed(std::int32_t v) const { return !opt_.fixed.empty() && opt_.fixed[v] != 0; }
   bool constrained(std::int32_t v) const { return opt_.surface_of[v] >= 0 && !fixed(v); }
@@ -142,7 +144,7 @@ class SurfaceCorrector {
   }
 
   // One method-2 pass over the movable vertices of the non-positive tets.
-  std::size_t pass(SurfaceCorrectionReport& rep) {
+  std::size_t pass(SurfaceCorrectionReport& rep, const std::function<bool(std::size_t)>& out_of_budget) {
     std::vector<std::int32_t> candidates;
     for (std::size_t t = 0; t < bad_.size(); ++t)
       if (bad_[t])
@@ -152,6 +154,7 @@ class SurfaceCorrector {
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     std::size_t moves = 0;
     for (std::int32_t v : candidates) {
+      if (out_of_budget(moves)) break;
       if (ball_bad(v) == 0) continue;  // fixed by an earlier move of this pass
       ++rep.surface_attempts;
       if (relocate(v, Goal::Repair, rep)) {
@@ -205,6 +208,7 @@ class SurfaceCorrector {
   void place(std::int32_t v, const Point3& p) {
     mesh_.points[v] = p;
     for (std::int32_t k : topo_.one_ball(v)) bad_[k] = tet_orientation(mesh_, static_cast<std::size_t>(k)) != Sign::Positive;
+    work_ += topo_.one_ball(v).size();
   }
 
   double min_volume(std::int32_t v) const { return min_ball_volume_approx(mesh_, topo_, v); }
@@ -299,6 +303,7 @@ class SurfaceCorrector {
     }
     const Point3 old = mesh_.points[v];
     mesh_.points[v] = p;
+    work_ += topo_.one_ball(v).size() + tri_offsets_[v + 1] - tri_offsets_[v];
     out = Trial{p, 0, 0, INFINITY, least_violating, 0.0};
     bool new_bad = false;
     for (std::int32_t t : topo_.one_ball(v)) {
@@ -352,6 +357,7 @@ class SurfaceCorrector {
     // Trials from the kernel region: crossings of S inside K, the projection
     // of their mean, and projections of the polytope's points.
     const ApproxPolytope poly = approx_kernel_polytope(hs, box);
+    work_ += kClipWorkPerPlane * hs.size();
     if (poly.empty()) {
       rep.kernel_empty += repair;
     } else {
@@ -386,7 +392,9 @@ class SurfaceCorrector {
     // Least-violating trials, when K(v) gave nothing: they only need to
     // lower the count of the ball (an extension, like method 1's).
     if (repair && accepted.empty()) {
-      consider(target.project(exact_kernel_lp(hs, box).point), true);
+      const ApproxMaximin mm = approx_maximin_point(hs, box);
+      work_ += mm.work;
+      consider(target.project(mm.point), true);
       Point3 g{0, 0, 0};
       std::size_t n = 0;
       for (std::int32_t t : topo_.one_ball(v))
@@ -432,6 +440,7 @@ class SurfaceCorrector {
   std::vector<std::uint8_t> movable_;                      // constrained, unfixed, on no other target's surface
   std::size_t shared_ = 0;
   std::size_t descents_ = 0;
+  std::size_t work_ = 0;                                   // tet orientations, triangle tests, clips
 };
 
 void check_input(const TetMesh& mesh, const MeshTopology& topo, const std::vector<ConstrainedSurface>& surfaces,
@@ -485,45 +494,85 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
   m1.max_rounds = opt.method1_max_rounds;
   m1.patience = opt.method1_patience;
 
+  // The budget of the whole run: method 2's own work plus every method-1
+  // run's, each of which gets what is left.
+  WorkMeter meter(opt.budget);
+  const auto work = [&] { return sc.work() + rep.method1_work; };
+  std::size_t round_moves = 0;
+  const auto out_of_budget = [&](std::size_t moves_so_far) {
+    return meter.spent(work(), [&] {
+      if (opt.progress) opt.progress({rep.rounds, sc.bad_now(), round_moves + moves_so_far, work(), true, false});
+    });
+  };
+
   Census cur = rep.before;
   bool method1_ran = false;
   const auto method1 = [&] {
+    m1.budget = opt.budget;
+    if (opt.budget.work > 0) m1.budget.work = opt.budget.work - std::min(opt.budget.work, work());
+    if (opt.budget.seconds > 0) m1.budget.seconds = std::max(1e-3, opt.budget.seconds - meter.seconds());
+    m1.progress = [&](const CorrectionProgress& p) {
+      if (opt.progress) opt.progress({rep.rounds, p.non_positive, round_moves, work() + p.work, true, true});
+    };
     const CorrectionReport r1 = correct_inversions(mesh, m1);
     rep.method1_seconds += r1.seconds;
+    rep.method1_work += r1.work;
     ++rep.method1_runs;
     method1_ran = true;
     const std::size_t m = r1.vertex_moves + r1.neighbour_moves + r1.improving_moves + r1.region_moves;
     rep.method1_moves += m;
     cur = r1.after;
+    if (r1.stop == CorrectionStop::WorkBudget || r1.stop == CorrectionStop::TimeGuard) rep.stop = r1.stop;
     return m;
   };
+  const auto stopped = [&] {
+    return rep.stop == CorrectionStop::WorkBudget || rep.stop == CorrectionStop::TimeGuard || out_of_budget(0);
+  };
+  rep.stop = CorrectionStop::Done;
   // The paper's v7 order, on request: method 1 on the inner vertices first.
   if (opt.method1_first && !cur.all_positive() && sc.method1_has_work(cur)) method1();
 
   std::size_t best = cur.total() - cur.positive, stagnant = 0;
-  while (!cur.all_positive() && rep.rounds < opt.max_rounds && stagnant < opt.patience) {
+  while (!cur.all_positive()) {
+    if (stopped()) break;
+    if (rep.rounds >= opt.max_rounds) {
+      rep.stop = CorrectionStop::MaxRounds;
+      break;
+    }
+    if (stagnant >= opt.patience) {
+      rep.stop = CorrectionStop::Patience;
+      break;
+    }
     ++rep.rounds;
+    round_moves = 0;
     // Correction method 2 on the constrained vertices of the non-positive tets.
     sc.load(cur);
     const std::size_t descents_before = sc.descents();
-    const std::size_t moves = sc.pass(rep);
+    const std::size_t moves = sc.pass(rep, out_of_budget);
+    round_moves = moves;
     const std::size_t descents = sc.descents() - descents_before;
     std::size_t changes = moves + descents;
     if (moves > 0 || descents > 0) cur = exact_census(mesh);
     // Correction method 1 on what is left, when the surface moves changed
     // its problem or it has not run yet (a stuck method 1 stays stuck on
     // unchanged positions).
-    if (!cur.all_positive() && (moves > 0 || !method1_ran) && sc.method1_has_work(cur)) changes += method1();
+    if (!cur.all_positive() && !stopped() && (moves > 0 || !method1_ran) && sc.method1_has_work(cur))
+      changes += method1();
     const std::size_t non_positive = cur.total() - cur.positive;
-    if (opt.progress) opt.progress({rep.rounds, non_positive, moves});
+    if (opt.progress) opt.progress({rep.rounds, non_positive, moves, work(), false, false});
     if (non_positive < best) {
       best = non_positive;
       stagnant = 0;
     } else if (descents == 0) {
       ++stagnant;
     }
-    if (changes == 0) break;
+    if (changes == 0 && !stopped()) {
+      rep.stop = CorrectionStop::NoMoves;
+      break;
+    }
   }
+  if (meter.stop()) rep.stop = *meter.stop();
+  rep.work = work();
   rep.after = cur;
   if (!rep.after.all_positive()) rep.stuck = sc.stuck(rep.after);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

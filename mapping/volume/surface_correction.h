@@ -83,6 +83,13 @@
 // (the same TargetSurface object): then their vertices move freely on it.
 // Connectivity never changes.
 //
+// Bounded: the whole run (method-1 runs included) stops when its budget
+// (CorrectionBudget, machine-independent work units) is spent, and says so
+// (stop); the state it hands on is never worse than its input. The
+// least-violating trials use the binary64 maximin point
+// (kernel/link/kernel_polytope.h), not the exact LP: a proposal needs no
+// exact decision, and the exact rules above accept or refuse it.
+//
 // Cost: one exact census per round (whole mesh) and, when it runs, one
 // call of correct_inversions (which builds its own topology); everything
 // else is local to the balls of the constrained vertices of non-positive
@@ -113,8 +120,11 @@ struct ConstrainedSurface {
 
 struct SurfaceCorrectionProgress {
   std::size_t round = 0;
-  std::size_t non_positive = 0;   ///< after the round (exact census)
-  std::size_t surface_moves = 0;  ///< in this round
+  std::size_t non_positive = 0;   ///< after the round (exact census); during it: now
+  std::size_t surface_moves = 0;  ///< in this round (so far)
+  std::size_t work = 0;           ///< work units spent so far by the run (methods 1 and 2)
+  bool in_round = false;          ///< a heartbeat during the round, not its end
+  bool method1 = false;           ///< the heartbeat or round end of a Correction method 1 run inside it
 };
 
 struct SurfaceCorrectionOptions {
@@ -146,7 +156,12 @@ struct SurfaceCorrectionOptions {
   /// positions of all vertices, the vertex still at its old place): return
   /// false to refuse it. Asked only for trials that passed the exact tests.
   std::function<bool(std::int32_t, const Point3&, const std::vector<Point3>&)> validator;
+  /// Called after every round and at every heartbeat (of method 2, and of
+  /// the method-1 runs inside the rounds: `method1`).
   std::function<void(const SurfaceCorrectionProgress&)> progress;
+  /// Bounds the whole run, method-1 runs included (each gets what is left).
+  /// Work units as in correction.h (a trial costs the tets of its ball).
+  CorrectionBudget budget;
   /// When no trial repairs a vertex: step it along its surface so that its
   /// non-positive tets become less negative (no new non-positive tet, no
   /// fold; exact rules), and keep going while such steps happen, up to
@@ -170,6 +185,9 @@ struct SurfaceCorrectionReport {
   std::size_t shared_vertices = 0;    ///< constrained vertices on surfaces of two targets: never moved here
   std::size_t method1_runs = 0;
   std::size_t method1_moves = 0;      ///< vertex + neighbour + improving + region moves of method 1
+  std::size_t work = 0;               ///< work units spent, methods 1 and 2 (CorrectionBudget)
+  std::size_t method1_work = 0;       ///< of which in correct_inversions
+  CorrectionStop stop = CorrectionStop::Done;  ///< why the rounds ended (a method-1 run's budget stop included)
   /// What is left: non-positive tets grouped by shared vertices.
   /// free_vertices counts free (unconstrained, unfixed) vertices,
   /// tets_all_fixed the tets whose four vertices are fixed or constrained,

@@ -2,6 +2,7 @@
 #include "mapping/volume/correction.h"
 
 #include <cstring>
+#include <string>
 
 #include <catch2/catch.hpp>
 
@@ -104,4 +105,55 @@ TEST_CASE("a clean mesh is left alone", "[correction]") {
   CHECK(m.points == input.points);
   opt.fixed.pop_back();
   CHECK_THROWS_AS(vsdm::correct_inversions(m, opt), std::invalid_argument);
+}
+
+TEST_CASE("a work budget stops a deep tangle early, never worse, at the same place every time", "[correction]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 10;
+  o.jitter = 1.5;  // far beyond what single moves fix quickly
+  const TetMesh input = vsdm::make_cube_mesh(o);
+  const std::size_t tangled = oracle_non_positive(input);
+  REQUIRE(tangled > input.tets.size() / 5);
+  vsdm::CorrectionOptions opt;
+  opt.fixed = boundary_fixed(input);
+  opt.budget.work = 2'000'000;
+  opt.budget.heartbeat = 200'000;
+  std::size_t beats = 0, last = tangled;
+  bool monotone = true;
+  opt.progress = [&](const vsdm::CorrectionProgress& p) {
+    beats += p.in_round;
+    monotone = monotone && p.non_positive <= last;
+    last = p.non_positive;
+    CHECK(p.work <= opt.budget.work + 200'000);
+  };
+  TetMesh a = input, b = input;
+  const vsdm::CorrectionReport ra = vsdm::correct_inversions(a, opt);
+  CHECK(monotone);
+  last = tangled;
+  const vsdm::CorrectionReport rb = vsdm::correct_inversions(b, opt);
+  CHECK(ra.stop == vsdm::CorrectionStop::WorkBudget);
+  CHECK(std::string(vsdm::to_string(ra.stop)) == "work budget spent");
+  // The budget is checked between steps: one step (a kernel search, a move,
+  // a region's measure) may overshoot, by far less than the budget.
+  CHECK(ra.work >= opt.budget.work);
+  CHECK(ra.work <= opt.budget.work + 200'000);
+  CHECK(beats >= 5);
+  CHECK(monotone);
+  const std::size_t left = oracle_non_positive(a);
+  CHECK(left == ra.after.negative + ra.after.zero);
+  CHECK(left <= tangled);
+  CHECK(ra.before.negative + ra.before.zero == tangled);
+  for (std::size_t v = 0; v < a.points.size(); ++v)
+    if (opt.fixed[v]) REQUIRE(std::memcmp(&a.points[v], &input.points[v], sizeof(vsdm::Point3)) == 0);
+  // Work, not time, decides where it stops: two runs give the same bits.
+  CHECK(rb.work == ra.work);
+  CHECK(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(vsdm::Point3)) == 0);
+  // Without a budget the same tangle gets further.
+  opt.budget.work = 0;
+  opt.progress = nullptr;
+  opt.max_rounds = 6;
+  TetMesh c = input;
+  const vsdm::CorrectionReport rc = vsdm::correct_inversions(c, opt);
+  CHECK(rc.stop != vsdm::CorrectionStop::WorkBudget);
+  CHECK(rc.after.negative + rc.after.zero <= left);
 }

@@ -306,15 +306,21 @@ TEST_CASE("jittered sphere maps are repaired and no surface triangle folds", "[s
       vsdm::SurfaceCorrectionOptions opt;
       opt.surface_of = b.surface_of;
       opt.method1_first = method1_first;
+      // Every report (round ends and heartbeats, of both methods) may only
+      // go down; one round end per round.
       std::vector<std::size_t> history{bad_before};
-      opt.progress = [&](const vsdm::SurfaceCorrectionProgress& p) { history.push_back(p.non_positive); };
+      std::size_t round_ends = 0;
+      opt.progress = [&](const vsdm::SurfaceCorrectionProgress& p) {
+        history.push_back(p.non_positive);
+        round_ends += !p.in_round;
+      };
       const vsdm::SurfaceCorrectionReport r = vsdm::correct_with_surfaces(b.mesh, topo, {{&s, b.boundary}}, opt);
       INFO("seed " << seed << " method1_first " << method1_first);
       CHECK(r.success());
       CHECK(oracle_non_positive(b.mesh) == 0);
       CHECK(r.surface_moves > 0);
       CHECK(r.refused_off_target == 0);
-      CHECK(history.size() == r.rounds + 1);
+      CHECK(round_ends == r.rounds);
       for (std::size_t i = 1; i < history.size(); ++i) CHECK(history[i] <= history[i - 1]);
       // Every triangle that was positive about the centre still is.
       const std::vector<std::uint8_t> folded_after = oracle_folded(b.mesh.points, b.boundary, s.centre());
