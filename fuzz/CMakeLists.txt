@@ -62,3 +62,5 @@ target_sources(fuzz_target_volume PRIVATE ${PROJECT_SOURCE_DIR}/cli/target_input
 vsdm_add_fuzzer(fuzz_map_certificate vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # Correction methods 1 and 2 (mapping/volume/surface_correction.h) against GMP rationals.
 vsdm_add_fuzzer(fuzz_surface_correction vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# The work budget of correction methods 1 and 2 on hard tangles, against GMP rationals.
+vsdm_add_fuzzer(fuzz_correction_budget vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})

@@ -1,0 +1,214 @@
+// libFuzzer harness for the work budget of Correction methods 1 and 2
+// (mapping/volume/correction.h, mapping/volume/surface_correction.h) on hard
+// tangles, checked with GMP rationals (tests/support/exact_oracle.h),
+// independent of CGAL's filtered predicates:
+//   - the report's censuses equal rational censuses of the input and of
+//     the output;
+//   - the count of non-positive tets never rises: not in the output, not in
+//     any progress report (round ends and heartbeats), which also come in
+//     non-decreasing work;
+//   - fixed vertices keep their bits; constrained vertices stay on their
+//     sphere; connectivity never changes;
+//   - the work stays within the budget plus one step's overshoot
+//     (kStepSlack), a run that stops for the budget has spent it, and a run
+//     that has not spent it does not say so;
+//   - work, not time, decides: a second run on the same input gives the
+//     same work and the same bits.
+//
+// The bytes choose a Kuhn cube of 3 to 5 cells a side, either plain
+// (method 1, boundary fixed) or mapped radially onto the unit ball with its
+// boundary constrained to the unit sphere (methods 1 and 2); a deep jitter
+// of every interior vertex (up to 1.5 cells), big moves of single vertices
+// (up to 3 cells; constrained ones re-projected onto the sphere), vertices
+// made fixed, and the budget (10^4 to about 4 * 10^6 units) and heartbeat.
+// Missing bytes read as 0. VSDM_FUZZ_VERBOSE=1 prints what each input did.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/tet_mesh.h"
+#include "kernel/mesh/topology.h"
+#include "mapping/target/sphere_target.h"
+#include "mapping/volume/correction.h"
+#include "mapping/volume/surface_correction.h"
+#include "tests/support/exact_oracle.h"
+
+namespace {
+
+using vsdm::Point3;
+using vsdm::Sign;
+using vsdm::TetMesh;
+
+// One step between two budget checks may overshoot: a few kernel searches
+// and moves of one vertex (balls of at most 24 tets here) or one region's
+// measure, and for method 2 one constrained vertex with its link.
+constexpr std::size_t kStepSlack = 400'000;
+
+[[noreturn]] void fail(const std::string& what) {
+  std::fprintf(stderr, "\nvsdm correction budget check failed: %s\n", what.c_str());
+  __builtin_trap();
+}
+
+class Bytes {
+ public:
+  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
+  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
+  double unit() { return (static_cast<int>(u8()) - 128) / 128.0; }
+  bool done() const { return pos_ >= n_; }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t n_, pos_ = 0;
+};
+
+std::size_t rational_non_positive(const TetMesh& m) {
+  std::size_t n = 0;
+  for (const vsdm::Tet& q : m.tets)
+    n += vsdm::test::rational_orientation(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]) !=
+         Sign::Positive;
+  return n;
+}
+
+Point3 on_sphere(const Point3& p) {
+  const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+  return {p[0] / n, p[1] / n, p[2] / n};
+}
+
+// Progress reports: non-positive counts never rise, work never falls.
+struct Trace {
+  std::size_t last_bad, last_work = 0, budget;
+  void see(std::size_t bad, std::size_t work) {
+    if (bad > last_bad) fail("a progress report has more non-positive tets than the one before");
+    if (work < last_work) fail("a progress report has less work than the one before");
+    if (budget > 0 && work > budget + kStepSlack) fail("a progress report is beyond the budget");
+    last_bad = bad;
+    last_work = work;
+  }
+};
+
+struct Outcome {
+  std::vector<Point3> points;
+  std::size_t work = 0;
+  vsdm::CorrectionStop stop = vsdm::CorrectionStop::Done;
+  std::size_t before = 0, after = 0;
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Bytes b(data, size);
+  vsdm::CubeMeshOptions co;
+  co.n = 3 + b.u8() % 3;
+  co.size = 2.0;
+  co.origin = {-1, -1, -1};
+  TetMesh m = vsdm::make_cube_mesh(co);
+  const bool ball = b.u8() % 2;  // methods 1 and 2 on a ball, or method 1 on the cube
+  if (ball)
+    for (Point3& p : m.points) {
+      const double inf = std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
+      if (inf > 0) p = on_sphere(p), p = {p[0] * inf, p[1] * inf, p[2] * inf};
+    }
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  std::vector<std::uint8_t> on_boundary(m.points.size(), 0);
+  for (const vsdm::Triangle& t : topo.boundary_triangles())
+    for (const std::int32_t v : t) on_boundary[v] = 1;
+
+  // A deep jitter of every interior vertex, then big single moves.
+  const double cell = 2.0 / co.n;
+  const double jitter = cell * 1.5 * (b.u8() % 5) / 4.0;
+  std::uint32_t seed = b.u8() | (b.u8() << 8);
+  for (std::size_t v = 0; v < m.points.size(); ++v) {
+    if (on_boundary[v]) continue;
+    for (double& x : m.points[v]) {
+      seed = seed * 1664525u + 1013904223u;
+      x += jitter * ((seed >> 8) / 8388608.0 - 1.0);
+    }
+  }
+  std::vector<std::uint8_t> fixed(m.points.size(), 0);
+  for (int k = 0; k < 8 && !b.done(); ++k) {
+    const std::size_t v = (b.u8() | (b.u8() << 8)) % m.points.size();
+    const double s = 3 * cell * (b.u8() % 4) / 3.0;
+    Point3& p = m.points[v];
+    const Point3 q{p[0] + b.unit() * s, p[1] + b.unit() * s, p[2] + b.unit() * s};
+    if (!on_boundary[v]) p = q;
+    else if (ball && (q[0] != 0 || q[1] != 0 || q[2] != 0)) p = on_sphere(q);
+    if (b.u8() % 4 == 0) fixed[v] = 1;
+  }
+  vsdm::CorrectionBudget budget;
+  budget.work = 10'000 + (static_cast<std::size_t>(b.u8()) << 14);  // 1e4 .. 4.2e6
+  budget.heartbeat = 1'000 + (static_cast<std::size_t>(b.u8()) << 10);
+  budget.seconds = 0;  // work only: the result must not depend on time
+
+  const TetMesh input = m;
+  const std::size_t bad_before = rational_non_positive(input);
+  const vsdm::SphereTarget sphere({0, 0, 0}, 1.0);
+  const auto run = [&](TetMesh& mesh) {
+    Outcome o;
+    Trace trace{bad_before, 0, budget.work};
+    if (!ball) {
+      vsdm::CorrectionOptions opt;
+      opt.fixed = fixed;
+      for (std::size_t v = 0; v < mesh.points.size(); ++v) opt.fixed[v] |= on_boundary[v];
+      opt.budget = budget;
+      opt.progress = [&](const vsdm::CorrectionProgress& p) { trace.see(p.non_positive, p.work); };
+      const vsdm::CorrectionReport r = vsdm::correct_inversions(mesh, opt);
+      o.work = r.work;
+      o.stop = r.stop;
+      o.before = r.before.zero + r.before.negative;
+      o.after = r.after.zero + r.after.negative;
+    } else {
+      vsdm::SurfaceCorrectionOptions opt;
+      opt.surface_of.assign(mesh.points.size(), -1);
+      for (std::size_t v = 0; v < mesh.points.size(); ++v)
+        if (on_boundary[v]) opt.surface_of[v] = 0;
+      opt.fixed = fixed;
+      opt.budget = budget;
+      opt.progress = [&](const vsdm::SurfaceCorrectionProgress& p) { trace.see(p.non_positive, p.work); };
+      const vsdm::SurfaceCorrectionReport r =
+          vsdm::correct_with_surfaces(mesh, topo, {{&sphere, topo.boundary_triangles()}}, opt);
+      o.work = r.work;
+      o.stop = r.stop;
+      o.before = r.before.zero + r.before.negative;
+      o.after = r.after.zero + r.after.negative;
+    }
+    o.points = mesh.points;
+    return o;
+  };
+  const Outcome first = run(m);
+
+  static const bool verbose = std::getenv("VSDM_FUZZ_VERBOSE") != nullptr;
+  if (verbose)
+    std::fprintf(stderr, "%s n=%d: non-positive %zu -> %zu, work %zu of %zu, stop: %s\n", ball ? "ball" : "cube", co.n,
+                 first.before, first.after, first.work, budget.work, vsdm::to_string(first.stop));
+  if (first.before != bad_before) fail("the census before differs from the rational one");
+  const std::size_t bad_after = rational_non_positive(m);
+  if (first.after != bad_after) fail("the census after differs from the rational one");
+  if (bad_after > bad_before) fail("the count of non-positive tets rose");
+  if (m.tets != input.tets || m.labels != input.labels) fail("connectivity changed");
+  for (std::size_t v = 0; v < m.points.size(); ++v) {
+    if (std::memcmp(&m.points[v], &input.points[v], sizeof(Point3)) == 0) continue;
+    if (fixed[v] || (!ball && on_boundary[v])) fail("a fixed vertex moved");
+    if (ball && on_boundary[v] && !(sphere.distance(m.points[v]) <= 1e-12)) fail("a constrained vertex left the sphere");
+  }
+  if (first.work > budget.work + kStepSlack)
+    fail("work " + std::to_string(first.work) + " beyond the budget " + std::to_string(budget.work));
+  if (first.stop == vsdm::CorrectionStop::WorkBudget && first.work < budget.work)
+    fail("stopped for the budget before spending it");
+  if (first.stop == vsdm::CorrectionStop::TimeGuard) fail("the wall-clock guard fired with no guard set");
+  if (first.stop == vsdm::CorrectionStop::Done && bad_after != 0) fail("'done' with non-positive tets left");
+
+  TetMesh again = input;
+  const Outcome second = run(again);
+  if (second.work != first.work || second.stop != first.stop ||
+      std::memcmp(second.points.data(), first.points.data(), first.points.size() * sizeof(Point3)) != 0)
+    fail("a second run on the same input differs (work " + std::to_string(first.work) + " vs " +
+         std::to_string(second.work) + ")");
+  return 0;
+}
