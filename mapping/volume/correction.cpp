@@ -23,6 +23,7 @@ class Corrector {
       sign_[t] = tet_orientation(mesh, t);
       if (sign_[t] != Sign::Positive) ++bad_;
     }
+    orientations_ = 2 * mesh.tets.size();  // these signs and the census before
   }
 
   std::size_t bad() const { return bad_; }

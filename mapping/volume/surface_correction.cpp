@@ -497,7 +497,8 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
   // The budget of the whole run: method 2's own work plus every method-1
   // run's, each of which gets what is left.
   WorkMeter meter(opt.budget);
-  const auto work = [&] { return sc.work() + rep.method1_work; };
+  std::size_t census_work = 0;  // one orientation per tet and census
+  const auto work = [&] { return sc.work() + rep.method1_work + census_work; };
   std::size_t round_moves = 0;
   const auto out_of_budget = [&](std::size_t moves_so_far) {
     return meter.spent(work(), [&] {
@@ -552,7 +553,10 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     round_moves = moves;
     const std::size_t descents = sc.descents() - descents_before;
     std::size_t changes = moves + descents;
-    if (moves > 0 || descents > 0) cur = exact_census(mesh);
+    if (moves > 0 || descents > 0) {
+      cur = exact_census(mesh);
+      census_work += mesh.tets.size();
+    }
     // Correction method 1 on what is left, when the surface moves changed
     // its problem or it has not run yet (a stuck method 1 stays stuck on
     // unchanged positions).
