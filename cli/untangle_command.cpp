@@ -160,9 +160,11 @@ int run_untangle(const Args& args) {
                 after.zero, after.negative);
     std::printf("  work       %zu rounds, %zu vertex moves, %zu neighbour moves, %zu least-violating, %zu regions, %.3f s\n",
                 rep.rounds, rep.vertex_moves, rep.neighbour_moves, rep.improving_moves, rep.region_moves, rep.seconds);
-    std::printf("  kernels    %zu analysed: %zu fast path, %zu exact LP; %zu interior, %zu thin, %zu flat, %zu empty\n",
-                rep.kernel.calls, rep.kernel.fast_path + rep.kernel.hint_accepted, rep.kernel.exact_lp,
-                rep.kernel.interior, rep.kernel.thin, rep.kernel.flat, rep.kernel.empty);
+    std::printf("  kernels    %zu analysed: %zu fast path, %zu binary64 LP, %zu exact LP; %zu interior, %zu without a "
+                "certified point; exact outcomes %zu thin, %zu flat, %zu empty; work %.3g M units (%s)\n",
+                rep.kernel.calls, rep.kernel.fast_path + rep.kernel.hint_accepted, rep.kernel.approx_lp,
+                rep.kernel.exact_lp, rep.kernel.interior, rep.kernel.no_point, rep.kernel.thin, rep.kernel.flat,
+                rep.kernel.empty, static_cast<double>(rep.work) / 1e6, to_string(rep.stop));
     for (const StuckCluster& c : rep.stuck)
       std::printf("  stuck      %zu tets (first %d): %zu free vertices (%zu empty, %zu flat, %zu thin kernels), %zu tets with "
                   "4 fixed vertices\n",
@@ -202,7 +204,11 @@ int run_untangle(const Args& args) {
     j.key("kernels").begin_object();
     j.key("analysed").value(static_cast<std::uint64_t>(rep.kernel.calls));
     j.key("fast_path").value(static_cast<std::uint64_t>(rep.kernel.fast_path + rep.kernel.hint_accepted));
+    j.key("approx_lp").value(static_cast<std::uint64_t>(rep.kernel.approx_lp));
     j.key("exact_lp").value(static_cast<std::uint64_t>(rep.kernel.exact_lp));
+    j.key("no_point").value(static_cast<std::uint64_t>(rep.kernel.no_point));
+    j.key("work").value(static_cast<std::uint64_t>(rep.work));
+    j.key("stop").value(to_string(rep.stop));
     j.key("interior").value(static_cast<std::uint64_t>(rep.kernel.interior));
     j.key("thin").value(static_cast<std::uint64_t>(rep.kernel.thin));
     j.key("flat").value(static_cast<std::uint64_t>(rep.kernel.flat));
