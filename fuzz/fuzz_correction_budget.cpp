@@ -38,7 +38,7 @@
 #include "mapping/target/sphere_target.h"
 #include "mapping/volume/correction.h"
 #include "mapping/volume/surface_correction.h"
-#include "tests/support/exact_oracle.h"
+#include "fuzz/correction_checks.h"
 
 namespace {
 
@@ -56,25 +56,8 @@ constexpr std::size_t kStepSlack = 400'000;
   __builtin_trap();
 }
 
-class Bytes {
- public:
-  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
-  double unit() { return (static_cast<int>(u8()) - 128) / 128.0; }
-  bool done() const { return pos_ >= n_; }
-
- private:
-  const std::uint8_t* p_;
-  std::size_t n_, pos_ = 0;
-};
-
-std::size_t rational_non_positive(const TetMesh& m) {
-  std::size_t n = 0;
-  for (const vsdm::Tet& q : m.tets)
-    n += vsdm::test::rational_orientation(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]) !=
-         Sign::Positive;
-  return n;
-}
+using vsdm::fuzz::Bytes;
+using vsdm::fuzz::rational_non_positive;
 
 Point3 on_sphere(const Point3& p) {
   const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);

@@ -29,12 +29,12 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/exact_oracle.h"
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/tet_mesh.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/target/sphere_target.h"
 #include "mapping/volume/surface_correction.h"
+#include "fuzz/correction_checks.h"
 
 namespace {
 
@@ -48,26 +48,8 @@ using vsdm::Triangle;
   __builtin_trap();
 }
 
-class Bytes {
- public:
-  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
-  /// A signed amount in [-1, 1).
-  double unit() { return (static_cast<int>(u8()) - 128) / 128.0; }
-  bool done() const { return pos_ >= n_; }
-
- private:
-  const std::uint8_t* p_;
-  std::size_t n_, pos_ = 0;
-};
-
-std::size_t rational_non_positive(const TetMesh& m) {
-  std::size_t n = 0;
-  for (const vsdm::Tet& q : m.tets)
-    n += vsdm::test::rational_orientation(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]) !=
-         Sign::Positive;
-  return n;
-}
+using vsdm::fuzz::Bytes;
+using vsdm::fuzz::rational_non_positive;
 
 // Strictly positive about the centre c: orientation(c, a, b, d) of the
 // outward triangle (a, b, d) seen from inside.
