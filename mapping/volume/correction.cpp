@@ -55,17 +55,18 @@ class Corrector {
   // the cluster together, a few Jacobi sweeps of step v2's "centroid of the
   // polyhedron", and keep the result only when the neighbourhood has fewer
   // non-positive tets, or as many with a larger smallest volume. Bounded:
-  // at most region_rings rings and max_region_vertices free vertices, and a
-  // non-positive tet inside a region that bought nothing is not a seed
-  // again in this round (its neighbourhood was just tried).
+  // at most region_rings rings and max_region_vertices free vertices, and
+  // the work budget. (Skipping the seeds inside a region that bought
+  // nothing was tried: on the demo phantom v7 then left 20 tets its first
+  // attempt, none without; another seed's region is another region.)
   std::size_t region_round(CorrectionReport& rep) {
     std::size_t moves = 0;
     std::vector<std::int32_t> seeds;
     for (std::size_t t = 0; t < sign_.size(); ++t)
       if (sign_[t] != Sign::Positive) seeds.push_back(static_cast<std::int32_t>(t));
-    std::vector<std::uint8_t> in_set(mesh_.points.size(), 0), tried(mesh_.tets.size(), 0);
+    std::vector<std::uint8_t> in_set(mesh_.points.size(), 0);
     for (std::int32_t t0 : seeds) {
-      if (sign_[t0] == Sign::Positive || tried[t0]) continue;  // fixed, or inside a region tried already
+      if (sign_[t0] == Sign::Positive) continue;  // fixed by an earlier region
       if (out_of_budget()) break;
       std::vector<std::int32_t> set;
       for (std::int32_t v : mesh_.tets[t0])
@@ -92,8 +93,6 @@ class Corrector {
           fixed_it = sign_[t0] == Sign::Positive;
         }
       }
-      if (!fixed_it)
-        for (std::int32_t t : balls(set)) tried[t] = 1;
       for (std::int32_t v : set) in_set[v] = 0;
     }
     return moves;
