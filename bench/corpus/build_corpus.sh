@@ -135,13 +135,13 @@ gm() {
   add "$name" "Gmsh" "meshes/$name.msh" "$labels"
 }
 
-if wanted brain_tetgen || wanted brain_tetgen_q1.2 || wanted brain_tetgen_a2 || wanted brain_gmsh || wanted brain_gmsh_2; then
+if wanted brain_tetgen || wanted brain_tetgen_q12 || wanted brain_tetgen_a2 || wanted brain_gmsh || wanted brain_gmsh_2; then
   wanted brain_m3_s3 || step "$out/meshes/brain_m3_s3.mesh" brain_m3_s3 "$vsdm" mesh-image "$brain" \
     "$out/meshes/brain_m3_s3.mesh" --inner 12 --inner 51 --chords none
   surfaces "$out/meshes/brain_m3_s3.mesh" brain_surf 12,51
 fi
 tg brain_tetgen brain_surf 12,51 pqAQ
-tg brain_tetgen_q1.2 brain_surf 12,51 pq1.2AQ
+tg brain_tetgen_q12 brain_surf 12,51 pq1.2AQ
 tg brain_tetgen_a2 brain_surf 12,51 pqAQa2
 gm brain_gmsh brain_surf 12,51 4
 gm brain_gmsh_2 brain_surf 12,51 2.5
