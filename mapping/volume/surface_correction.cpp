@@ -523,6 +523,7 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     const std::size_t m = r1.vertex_moves + r1.neighbour_moves + r1.improving_moves + r1.region_moves;
     rep.method1_moves += m;
     cur = r1.after;
+    sc.load(cur);  // the heartbeats count from these signs
     if (r1.stop == CorrectionStop::WorkBudget || r1.stop == CorrectionStop::TimeGuard) rep.stop = r1.stop;
     return m;
   };
@@ -556,6 +557,7 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     if (moves > 0 || descents > 0) {
       cur = exact_census(mesh);
       census_work += mesh.tets.size();
+      sc.load(cur);
     }
     // Correction method 1 on what is left, when the surface moves changed
     // its problem or it has not run yet (a stuck method 1 stays stuck on
