@@ -473,6 +473,13 @@ const char* to_string(CorrectionStop s) {
   return "?";
 }
 
+std::optional<CorrectionStop> round_limit(std::size_t rounds, std::size_t max_rounds, std::size_t stagnant,
+                                          std::size_t patience) {
+  if (rounds >= max_rounds) return CorrectionStop::MaxRounds;
+  if (stagnant >= patience) return CorrectionStop::Patience;
+  return std::nullopt;
+}
+
 CorrectionReport correct_inversions(TetMesh& mesh, const CorrectionOptions& opt) {
   if (opt.fixed.size() != mesh.points.size())
     throw std::invalid_argument("correct_inversions: fixed must have one entry per vertex");
@@ -483,12 +490,8 @@ CorrectionReport correct_inversions(TetMesh& mesh, const CorrectionOptions& opt)
   std::size_t best = c.bad(), stagnant = 0;
   rep.stop = CorrectionStop::Done;
   while (c.bad() > 0) {
-    if (rep.rounds >= opt.max_rounds) {
-      rep.stop = CorrectionStop::MaxRounds;
-      break;
-    }
-    if (stagnant >= opt.patience) {
-      rep.stop = CorrectionStop::Patience;
+    if (const auto limit = round_limit(rep.rounds, opt.max_rounds, stagnant, opt.patience)) {
+      rep.stop = *limit;
       break;
     }
     if (c.out_of_budget()) break;

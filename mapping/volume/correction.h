@@ -68,6 +68,12 @@ enum class CorrectionStop {
 };
 const char* to_string(CorrectionStop s);
 
+/// The round limits of both methods: MaxRounds once `rounds` reaches
+/// max_rounds, Patience once `stagnant` (rounds without fewer non-positive
+/// tets) reaches patience; nothing while another round may run.
+std::optional<CorrectionStop> round_limit(std::size_t rounds, std::size_t max_rounds, std::size_t stagnant,
+                                          std::size_t patience);
+
 /// Bounds on the work of one run. Work is counted in units that do not
 /// depend on the machine (kernel/link/link_kernel.h: about 0.1 us each on
 /// the development machine; one per tet orientation evaluated), so a run

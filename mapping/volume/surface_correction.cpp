@@ -537,12 +537,8 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
   std::size_t best = cur.total() - cur.positive, stagnant = 0;
   while (!cur.all_positive()) {
     if (stopped()) break;
-    if (rep.rounds >= opt.max_rounds) {
-      rep.stop = CorrectionStop::MaxRounds;
-      break;
-    }
-    if (stagnant >= opt.patience) {
-      rep.stop = CorrectionStop::Patience;
+    if (const auto limit = round_limit(rep.rounds, opt.max_rounds, stagnant, opt.patience)) {
+      rep.stop = *limit;
       break;
     }
     ++rep.rounds;

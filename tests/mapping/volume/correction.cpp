@@ -157,3 +157,10 @@ TEST_CASE("a work budget stops a deep tangle early, never worse, at the same pla
   CHECK(rc.stop != vsdm::CorrectionStop::WorkBudget);
   CHECK(rc.after.negative + rc.after.zero <= left);
 }
+
+TEST_CASE("round limits: rounds first, then patience", "[correction]") {
+  CHECK(vsdm::round_limit(3, 3, 0, 5) == vsdm::CorrectionStop::MaxRounds);
+  CHECK(vsdm::round_limit(3, 3, 5, 5) == vsdm::CorrectionStop::MaxRounds);
+  CHECK(vsdm::round_limit(2, 3, 5, 5) == vsdm::CorrectionStop::Patience);
+  CHECK_FALSE(vsdm::round_limit(2, 3, 4, 5).has_value());
+}
