@@ -16,7 +16,7 @@ const char* kUsageText =
     "  check MESH [--json REPORT] [--inner LABELS]... [--require-ball] [--max-ids N] [--quiet]\n"
     "      validate a tet mesh and certify its orientation with exact predicates\n"
     "  convert IN OUT [--reorient] [--ascii]\n"
-    "      convert between formats (.mesh .vtk .msh .node/.ele; .vtu write only);\n"
+    "      convert between formats (.mesh .vtk .vtu .msh .node/.ele);\n"
     "      --reorient makes the tets' vertex order consistent, most tets positive\n"
     "  generate cube OUT [--n N] [--size S] [--jitter J] [--seed S] [--flip T]... [--label L]\n"
     "      write a generated cube mesh (6 n^3 tets); --jitter moves inner vertices\n"

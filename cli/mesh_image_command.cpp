@@ -16,6 +16,7 @@
 #include "io/organ/organ_model.h"
 #include "io/common/parse_error.h"
 #include "io/common/sha256.h"
+#include "io/common/zlib_stream.h"
 #include "kernel/exact/census.h"
 #include "kernel/mesh/validation.h"
 #include "vsdm_version.h"
@@ -113,29 +114,27 @@ ModelOutcome finish_model(const TetMesh& mesh, const std::string& path,
   progress("validating the file written");
   t0 = std::chrono::steady_clock::now();
   const MeshFormat format = format_from_path(path);
-  const bool readable = format != MeshFormat::Vtu;
   TetMesh back;
-  std::string sha, read_note;
+  std::string sha;
   std::size_t bytes = 0;
   try {
     const std::string data = read_file(path);
     bytes = data.size();
     sha = sha256_hex(data);
-    if (readable) back = read_mesh(path);
+    back = read_mesh(path);
   } catch (const ParseError& e) {
     out.exit_code = kInternal;
     out.verdict = std::string("NOT CERTIFIED: the file written cannot be read back: ") + e.what();
     j.key("output").null();
     return out;
   }
-  if (readable && !same_mesh(back, mesh)) {
+  if (!same_mesh(back, mesh)) {
     out.exit_code = kInternal;
     out.verdict = "NOT CERTIFIED: " + path + " does not read back as written (a bug: please report it)";
     j.key("output").null();
     return out;
   }
-  const TetMesh& file_mesh = readable ? back : mesh;
-  read_note = readable ? "read back bit for bit" : ".vtu is write-only here: the mesh in memory was certified";
+  const TetMesh& file_mesh = back;
   ValidationOptions vo;
   vo.structures = structures;
   vo.max_ids = max_ids;
@@ -150,7 +149,7 @@ ModelOutcome finish_model(const TetMesh& mesh, const std::string& path,
   j.key("format").value(to_string(format));
   j.key("bytes").value(static_cast<std::uint64_t>(bytes));
   j.key("sha256").value(sha);
-  j.key("read_back").value(readable);
+  j.key("read_back").value(true);
   j.end_object();
   j.key("validation");
   write_validation_json(j, val);
@@ -160,7 +159,7 @@ ModelOutcome finish_model(const TetMesh& mesh, const std::string& path,
   write_census_json(j, census, max_ids);
 
   out.text = "  output     " + path + ": " + to_string(format) + ", " + std::to_string(bytes) + " bytes, sha256 " +
-             sha.substr(0, 16) + "... (" + read_note + ")\n";
+             sha.substr(0, 16) + "... (read back bit for bit)\n";
   out.text += validation_text(val);
   out.text += census_text(census, max_ids);
   if (!val.valid()) {
@@ -323,8 +322,7 @@ int run_mesh_image(const Args& args) {
     std::string data = read_file(image_path);
     in.bytes = data.size();
     in.sha = sha256_hex(data);
-    const bool gz = data.size() >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
-                    static_cast<unsigned char>(data[1]) == 0x8b;
+    const bool gz = is_gzip(data);
     if (gz) data = gunzip(data, image_path);
     in.image = parse_inr(data, image_path, &in.info);
     in.info.gzip = gz;

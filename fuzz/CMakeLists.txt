@@ -38,9 +38,11 @@ function(vsdm_add_fuzzer name)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
-# Mesh readers: parse, then write and read back bit for bit.
+# Mesh readers: parse, then write and read back bit for bit (VTU: XML by
+# expat, base64, appended raw data, zlib blocks).
 vsdm_add_fuzzer(fuzz_medit vsdm_io)
 vsdm_add_fuzzer(fuzz_vtk_legacy vsdm_io)
+vsdm_add_fuzzer(fuzz_vtu vsdm_io)
 vsdm_add_fuzzer(fuzz_gmsh vsdm_io)
 vsdm_add_fuzzer(fuzz_tetgen vsdm_io)
 # The exact census against a GMP rational oracle.

@@ -17,6 +17,7 @@
 #include "io/organ/organ_image.h"
 #include "io/image/label_image.h"
 #include "io/common/parse_error.h"
+#include "io/common/zlib_stream.h"
 
 namespace {
 

@@ -6,12 +6,18 @@ add_library(vsdm_io
   common/file_util.cpp
   common/base64.cpp
   common/sha256.cpp
+  common/zlib_stream.cpp
+  common/xml_tree.cpp
   # mesh/: labelled tet meshes
   mesh/mesh_io.cpp
   mesh/medit_reader.cpp
   mesh/medit_writer.cpp
+  mesh/vtk_cell_types.cpp
+  mesh/label_arrays.cpp
   mesh/vtk_legacy_reader.cpp
   mesh/vtk_legacy_writer.cpp
+  mesh/vtu_data_array.cpp
+  mesh/vtu_reader.cpp
   mesh/vtu_writer.cpp
   mesh/gmsh_reader.cpp
   mesh/gmsh_writer.cpp
@@ -31,7 +37,8 @@ add_library(vsdm_io
 target_include_directories(vsdm_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_io PUBLIC vsdm_kernel)
 find_package(ZLIB REQUIRED)
-target_link_libraries(vsdm_io PRIVATE ZLIB::ZLIB)
+find_package(EXPAT REQUIRED)  # Debian libexpat1-dev: the XML of .vtu files
+target_link_libraries(vsdm_io PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
 
 # vsdm_organ (io/organ/): organ models from segmentation images and the
 # built-in phantom: CGAL Mesh_3 and the model assembly (the repairs, which

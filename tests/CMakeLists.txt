@@ -42,9 +42,11 @@ add_executable(test_io
   io/common/text_scanner.cpp
   io/common/file_util.cpp
   io/common/sha256.cpp
+  io/common/zlib_stream.cpp
   io/mesh/medit.cpp
   io/mesh/vtk_legacy.cpp
   io/mesh/vtu_writer.cpp
+  io/mesh/vtu_reader.cpp
   io/mesh/gmsh.cpp
   io/mesh/tetgen.cpp
   io/mesh/round_trip.cpp

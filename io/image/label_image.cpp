@@ -7,12 +7,11 @@
 #include <optional>
 #include <stdexcept>
 
-#include <zlib.h>
-
 #include "io/common/double_format.h"
 #include "io/common/file_util.h"
 #include "io/common/parse_error.h"
 #include "io/common/text_scanner.h"
+#include "io/common/zlib_stream.h"
 
 namespace vsdm {
 
@@ -303,85 +302,9 @@ LabelImage parse_inr(std::string_view bytes, const std::string& name, InrInfo* i
   return img;
 }
 
-std::string gunzip(std::string_view data, const std::string& name, std::size_t max_bytes) {
-  z_stream zs{};
-  if (inflateInit2(&zs, 15 + 32) != Z_OK) throw std::runtime_error("gunzip: zlib initialisation failed");
-  std::string out;
-  std::size_t in_pos = 0;
-  char buf[1 << 16];
-  int ret = Z_OK;
-  for (;;) {
-    const std::size_t chunk = std::min<std::size_t>(data.size() - in_pos, 1u << 30);
-    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data() + in_pos));
-    zs.avail_in = static_cast<uInt>(chunk);
-    do {
-      zs.next_out = reinterpret_cast<Bytef*>(buf);
-      zs.avail_out = sizeof buf;
-      ret = inflate(&zs, Z_NO_FLUSH);
-      if (ret == Z_NEED_DICT || ret == Z_DATA_ERROR || ret == Z_MEM_ERROR || ret == Z_STREAM_ERROR) {
-        const std::string why = zs.msg ? zs.msg : "invalid data";
-        inflateEnd(&zs);
-        throw ParseError(name, 0, "corrupt gzip data: " + why);
-      }
-      const std::size_t got = sizeof buf - zs.avail_out;
-      if (out.size() + got > max_bytes) {
-        inflateEnd(&zs);
-        throw ParseError(name, 0, "decompresses to more than " + std::to_string(max_bytes) + " bytes");
-      }
-      out.append(buf, got);
-    } while (zs.avail_out == 0 && ret != Z_STREAM_END);
-    in_pos += chunk - zs.avail_in;
-    if (ret == Z_STREAM_END) {
-      if (in_pos == data.size()) break;
-      // Another gzip member follows (concatenated .gz files); anything
-      // else after the end of the stream is an error.
-      if (data.size() - in_pos >= 2 && static_cast<unsigned char>(data[in_pos]) == 0x1f &&
-          static_cast<unsigned char>(data[in_pos + 1]) == 0x8b) {
-        inflateReset(&zs);
-        continue;
-      }
-      inflateEnd(&zs);
-      throw ParseError(name, 0, "expected the end of the file after the gzip data, found " +
-                                    std::to_string(data.size() - in_pos) + " more bytes");
-    }
-    if (in_pos == data.size()) {
-      inflateEnd(&zs);
-      throw ParseError(name, 0, "expected more gzip data, found end of file (truncated .gz)");
-    }
-  }
-  inflateEnd(&zs);
-  return out;
-}
-
-std::string gzip(std::string_view data) {
-  z_stream zs{};
-  if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw std::runtime_error("gzip: zlib initialisation failed");
-  std::string out;
-  char buf[1 << 16];
-  std::size_t in_pos = 0;
-  int ret = Z_OK;
-  do {
-    const std::size_t chunk = std::min<std::size_t>(data.size() - in_pos, 1u << 30);
-    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data() + in_pos));
-    zs.avail_in = static_cast<uInt>(chunk);
-    in_pos += chunk;
-    const int flush = in_pos == data.size() ? Z_FINISH : Z_NO_FLUSH;
-    do {
-      zs.next_out = reinterpret_cast<Bytef*>(buf);
-      zs.avail_out = sizeof buf;
-      ret = deflate(&zs, flush);
-      out.append(buf, sizeof buf - zs.avail_out);
-    } while (zs.avail_out == 0);
-  } while (ret != Z_STREAM_END);
-  deflateEnd(&zs);
-  return out;
-}
-
 LabelImage read_label_image(const std::string& path, InrInfo* info) {
   std::string data = read_file(path);
-  const bool gz = data.size() >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
-                  static_cast<unsigned char>(data[1]) == 0x8b;
+  const bool gz = is_gzip(data);
   if (gz) data = gunzip(data, path);
   LabelImage img = parse_inr(data, path, info);
   if (info) info->gzip = gz;

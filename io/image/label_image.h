@@ -81,13 +81,6 @@ LabelImage parse_inr(std::string_view bytes, const std::string& name, InrInfo* i
 /// not by the name).
 LabelImage read_label_image(const std::string& path, InrInfo* info = nullptr);
 
-/// Decompresses gzip (one or more members) or zlib data. ParseError(name, 0,
-/// ...) for corrupt or truncated data, or output above max_bytes.
-std::string gunzip(std::string_view data, const std::string& name,
-                   std::size_t max_bytes = std::size_t(1) << 33);
-/// gzip-compresses data (deterministic: no name, no time stamp).
-std::string gzip(std::string_view data);
-
 /// The INR bytes of an image, with the smallest integer type that holds
 /// every label (unsigned fixed 8/16 bits, else signed 8/16/32 bits),
 /// little endian, doubles written so that they read back bit for bit.

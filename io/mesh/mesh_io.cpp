@@ -11,6 +11,7 @@
 #include "io/mesh/tetgen_writer.h"
 #include "io/mesh/vtk_legacy_reader.h"
 #include "io/mesh/vtk_legacy_writer.h"
+#include "io/mesh/vtu_reader.h"
 #include "io/mesh/vtu_writer.h"
 
 namespace vsdm {
@@ -35,7 +36,7 @@ MeshFormat format_from_path(const std::string& path) {
   if (e == ".node" || e == ".ele") return MeshFormat::TetGen;
   throw ParseError(path, 0,
                    "unknown mesh format '" + e +
-                       "': expected one of .mesh (MEDIT), .vtk (VTK legacy), .vtu (VTK XML, write only), "
+                       "': expected one of .mesh (MEDIT), .vtk (VTK legacy), .vtu (VTK XML), "
                        ".msh (Gmsh), .node/.ele (TetGen)");
 }
 
@@ -64,8 +65,7 @@ TetMesh read_mesh(const std::string& path, ReadInfo* info) {
       const std::string ele_text = read_recorded(ele, info);
       return read_tetgen(node_text, node, ele_text, ele, info);
     }
-    case MeshFormat::Vtu:
-      throw ParseError(path, 0, "reading .vtu is not supported (vsdm writes .vtu for viewing); use .vtk, .mesh or .msh");
+    case MeshFormat::Vtu: return read_vtu(read_recorded(path, info), path, info);
   }
   throw ParseError(path, 0, "unknown mesh format");
 }

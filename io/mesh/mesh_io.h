@@ -3,8 +3,8 @@
 // ones. The format follows the file extension (docs/formats.md):
 //   .mesh          MEDIT ASCII (read v1/v2, write v2)
 //   .vtk           VTK legacy ASCII unstructured grid (read, write)
-//   .vtu           VTK XML unstructured grid (write)
-//   .msh           Gmsh 2.2 / 4.1 ASCII (read; write 2.2)
+//   .vtu           VTK XML unstructured grid (read, write)
+//   .msh           Gmsh 2.2 / 4.1, ASCII and binary (read; write 2.2 ASCII)
 //   .node / .ele   TetGen (read, write; either file names the pair)
 
 #include <string>

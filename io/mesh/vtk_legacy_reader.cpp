@@ -10,6 +10,8 @@
 
 #include "io/common/double_format.h"
 #include "io/common/text_scanner.h"
+#include "io/mesh/label_arrays.h"
+#include "io/mesh/vtk_cell_types.h"
 
 namespace vsdm {
 namespace {
@@ -55,99 +57,10 @@ std::optional<ValueKind> kind_of_type(std::string_view type) {
 
 constexpr const char* kTypeExpectation = "a VTK data type (int, float, double, vtktypeint64, ...)";
 
-struct CellTypeInfo {
-  int dimension;
-  const char* name;
-  int points;  ///< the fixed point count, -1 when it varies
-};
-
-/// vtkCellType.h. Types absent here are unknown to us and rejected.
-std::optional<CellTypeInfo> cell_type_info(std::int64_t type) {
-  switch (type) {
-    case 0: return CellTypeInfo{0, "empty cell", 0};
-    case 1: return CellTypeInfo{0, "vertex", 1};
-    case 2: return CellTypeInfo{0, "poly_vertex", -1};
-    case 3: return CellTypeInfo{1, "line", 2};
-    case 4: return CellTypeInfo{1, "polyline", -1};
-    case 5: return CellTypeInfo{2, "triangle", 3};
-    case 6: return CellTypeInfo{2, "triangle_strip", -1};
-    case 7: return CellTypeInfo{2, "polygon", -1};
-    case 8: return CellTypeInfo{2, "pixel", 4};
-    case 9: return CellTypeInfo{2, "quad", 4};
-    case 10: return CellTypeInfo{3, "tetra", 4};
-    case 11: return CellTypeInfo{3, "voxel", -1};
-    case 12: return CellTypeInfo{3, "hexahedron", -1};
-    case 13: return CellTypeInfo{3, "wedge", -1};
-    case 14: return CellTypeInfo{3, "pyramid", -1};
-    case 15: return CellTypeInfo{3, "pentagonal_prism", -1};
-    case 16: return CellTypeInfo{3, "hexagonal_prism", -1};
-    case 21: return CellTypeInfo{1, "quadratic_edge", 3};
-    case 22: return CellTypeInfo{2, "quadratic_triangle", 6};
-    case 23: return CellTypeInfo{2, "quadratic_quad", 8};
-    case 24: return CellTypeInfo{3, "quadratic_tetra", -1};
-    case 25: return CellTypeInfo{3, "quadratic_hexahedron", -1};
-    case 26: return CellTypeInfo{3, "quadratic_wedge", -1};
-    case 27: return CellTypeInfo{3, "quadratic_pyramid", -1};
-    case 28: return CellTypeInfo{2, "biquadratic_quad", 9};
-    case 29: return CellTypeInfo{3, "triquadratic_hexahedron", -1};
-    case 30: return CellTypeInfo{2, "quadratic_linear_quad", 6};
-    case 31: return CellTypeInfo{3, "quadratic_linear_wedge", -1};
-    case 32: return CellTypeInfo{3, "biquadratic_quadratic_wedge", -1};
-    case 33: return CellTypeInfo{3, "biquadratic_quadratic_hexahedron", -1};
-    case 34: return CellTypeInfo{2, "biquadratic_triangle", 7};
-    case 35: return CellTypeInfo{1, "cubic_line", 4};
-    case 36: return CellTypeInfo{2, "quadratic_polygon", -1};
-    case 37: return CellTypeInfo{3, "triquadratic_pyramid", -1};
-    case 41: return CellTypeInfo{3, "convex_point_set", -1};
-    case 42: return CellTypeInfo{3, "polyhedron", -1};
-    case 51: return CellTypeInfo{1, "parametric_curve", -1};
-    case 52: return CellTypeInfo{2, "parametric_surface", -1};
-    case 53: return CellTypeInfo{2, "parametric_tri_surface", -1};
-    case 54: return CellTypeInfo{2, "parametric_quad_surface", -1};
-    case 55: return CellTypeInfo{3, "parametric_tetra_region", -1};
-    case 56: return CellTypeInfo{3, "parametric_hex_region", -1};
-    case 60: return CellTypeInfo{1, "higher_order_edge", -1};
-    case 61: return CellTypeInfo{2, "higher_order_triangle", -1};
-    case 62: return CellTypeInfo{2, "higher_order_quad", -1};
-    case 63: return CellTypeInfo{2, "higher_order_polygon", -1};
-    case 64: return CellTypeInfo{3, "higher_order_tetrahedron", -1};
-    case 65: return CellTypeInfo{3, "higher_order_wedge", -1};
-    case 66: return CellTypeInfo{3, "higher_order_pyramid", -1};
-    case 67: return CellTypeInfo{3, "higher_order_hexahedron", -1};
-    case 68: return CellTypeInfo{1, "lagrange_curve", -1};
-    case 69: return CellTypeInfo{2, "lagrange_triangle", -1};
-    case 70: return CellTypeInfo{2, "lagrange_quadrilateral", -1};
-    case 71: return CellTypeInfo{3, "lagrange_tetrahedron", -1};
-    case 72: return CellTypeInfo{3, "lagrange_hexahedron", -1};
-    case 73: return CellTypeInfo{3, "lagrange_wedge", -1};
-    case 74: return CellTypeInfo{3, "lagrange_pyramid", -1};
-    case 75: return CellTypeInfo{1, "bezier_curve", -1};
-    case 76: return CellTypeInfo{2, "bezier_triangle", -1};
-    case 77: return CellTypeInfo{2, "bezier_quadrilateral", -1};
-    case 78: return CellTypeInfo{3, "bezier_tetrahedron", -1};
-    case 79: return CellTypeInfo{3, "bezier_hexahedron", -1};
-    case 80: return CellTypeInfo{3, "bezier_wedge", -1};
-    case 81: return CellTypeInfo{3, "bezier_pyramid", -1};
-    default: return std::nullopt;
-  }
-}
-
-constexpr std::int64_t kTetraType = 10;
-
-/// Cell arrays whose name says "label", best first (compared case-insensitively).
-constexpr const char* kLabelNames[] = {"label",    "labels",     "ref",    "medit:ref",
-                                       "gmsh:physical", "material", "materialid", "region",
-                                       "subdomain", "cell_label"};
-constexpr int kNumLabelNames = static_cast<int>(sizeof kLabelNames / sizeof kLabelNames[0]);
-/// Rank of the fallback: the first integer-typed one-component cell array.
-constexpr int kFallbackRank = kNumLabelNames;
-constexpr int kNoRank = kNumLabelNames + 1;
-
-int label_name_rank(std::string_view name) {
-  for (int i = 0; i < kNumLabelNames; ++i)
-    if (iequals(name, kLabelNames[i])) return i;
-  return kNoRank;
-}
+/// Rank of the fallback: the first integer-typed one-component cell array
+/// whose name is not in the list of label names (io/mesh/label_arrays.h).
+constexpr int kFallbackRank = kLabelFallbackRank;
+constexpr int kNoRank = kLabelFallbackRank + 1;
 
 /// A cell array that could become the label: its values as int32, or the
 /// first value that does not fit (reported only if this array is chosen).
@@ -400,23 +313,10 @@ void VtkLegacyReader::read_cell_types() {
   types_.reserve(static_cast<std::size_t>(n));
   for (std::int64_t c = 0; c < n; ++c) {
     const std::int64_t t = s_.next_int("a cell type");
-    const std::optional<CellTypeInfo> ct = cell_type_info(t);
-    if (!ct) s_.fail("a VTK cell type", std::to_string(t));
     const std::int64_t k = offsets_[static_cast<std::size_t>(c) + 1] - offsets_[static_cast<std::size_t>(c)];
-    if (t == kTetraType) {
-      if (k != 4)
-        s_.fail_message("cell " + std::to_string(c) + " is a tetra (10) with " + std::to_string(k) +
-                        " points; expected 4");
-    } else if (ct->dimension == 3) {
-      s_.fail_message("unsupported 3D cell type " + std::to_string(t) + " (" + ct->name + ") at cell " +
-                      std::to_string(c) + ": only tetra (10) cells can be read");
-    } else if (ct->points >= 0 && k != ct->points) {
-      s_.fail_message("cell " + std::to_string(c) + " is a " + ct->name + " (" + std::to_string(t) +
-                      ") with " + std::to_string(k) + " points; expected " +
-                      std::to_string(ct->points));
-    } else {
-      ++skipped_[t];
-    }
+    const VtkCellUse use = vtk_cell_use(t, k, c);
+    if (!use.error.empty()) s_.fail_message(use.error);
+    if (use.skip) ++skipped_[t];
     types_.push_back(static_cast<std::uint8_t>(t));
   }
   have_types_ = true;
@@ -523,8 +423,8 @@ void VtkLegacyReader::consider_label(ValueKind kind, std::int64_t ncomp, std::in
                                      std::int64_t count, const std::string& what) {
   int rank = kNoRank;
   if (section_ == Section::CellData && kind != ValueKind::String) {
-    rank = label_name_rank(name);
-    if (rank == kNoRank && kind == ValueKind::Integer) rank = kFallbackRank;
+    rank = label_array_rank(name);
+    if (rank == kFallbackRank && kind != ValueKind::Integer) rank = kNoRank;
     if (rank < kFallbackRank && (ncomp != 1 || ntuples != num_cells_)) {
       note(description + " has " + std::to_string(ncomp) + " components and " +
            std::to_string(ntuples) + " tuples: not used as label");
@@ -680,7 +580,7 @@ TetMesh VtkLegacyReader::read(ReadInfo* info) {
   mesh.tets.reserve(num_tets);
   mesh.labels.reserve(num_tets);
   for (std::size_t c = 0; c < types_.size(); ++c) {
-    if (types_[c] != kTetraType) continue;
+    if (types_[c] != kVtkTetra) continue;
     const std::int32_t* v = conn_.data() + offsets_[c];
     mesh.tets.push_back(Tet{v[0], v[1], v[2], v[3]});
     mesh.labels.push_back(labelled ? label_.values[c] : 0);
@@ -690,16 +590,7 @@ TetMesh VtkLegacyReader::read(ReadInfo* info) {
     note("label: " + label_.description);
   else
     note("no label field: all tets labelled 0");
-  if (skipped_total > 0) {
-    std::string text = "skipped " + std::to_string(skipped_total) + " cells of dimension 0-2 (";
-    bool first = true;
-    for (const auto& [type, count] : skipped_) {
-      if (!first) text += ", ";
-      first = false;
-      text += std::to_string(count) + " " + cell_type_info(type)->name;
-    }
-    notes_.push_back(text + ")");
-  }
+  if (skipped_total > 0) notes_.push_back(vtk_skipped_cells_note(skipped_));
   if (info) {
     info->format = MeshFormat::VtkLegacy;
     info->version = version_;

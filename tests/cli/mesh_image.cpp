@@ -10,6 +10,7 @@
 #include "tests/support/label_images.h"
 
 #include "io/common/file_util.h"
+#include "io/common/zlib_stream.h"
 #include "io/image/label_image.h"
 #include "tests/support/run_vsdm.h"
 #include "tests/support/temp_dir.h"

@@ -12,6 +12,7 @@
 #include "io/common/file_util.h"
 #include "io/image/label_image.h"
 #include "io/common/parse_error.h"
+#include "io/common/zlib_stream.h"
 #include "tests/support/temp_dir.h"
 
 using vsdm::LabelImage;
@@ -98,10 +99,6 @@ TEST_CASE("INR: gzip files read back, recognised by content not name", "[inr]") 
   vsdm::InrInfo plain;
   CHECK(vsdm::read_label_image(renamed, &plain).labels == img.labels);
   CHECK_FALSE(plain.gzip);
-  // Two concatenated gzip members are one file (as `cat a.gz b.gz` makes).
-  const std::string bytes = vsdm::inr_string(img);
-  const std::string two = vsdm::gzip(bytes.substr(0, 100)) + vsdm::gzip(bytes.substr(100));
-  CHECK(vsdm::gunzip(two, "two.gz") == bytes);
 }
 
 TEST_CASE("INR: big-endian words, floats holding whole numbers, origin fields", "[inr]") {
@@ -210,34 +207,16 @@ TEST_CASE("INR: unreadable files and broken gzip", "[inr]") {
     CHECK(e.line() == 0);
     CHECK(e.message() == "cannot open: No such file or directory");
   }
-  const std::string bytes = vsdm::inr_string(sample(0, 9));
-  const std::string gz = vsdm::gzip(bytes);
+  // A truncated .inr.gz file (the gzip cases are in tests/io/common/zlib_stream.cpp).
+  const std::string gz = vsdm::gzip(vsdm::inr_string(sample(0, 9)));
+  const vsdm::test::TempDir dir;
+  const std::string half = dir / "half.inr.gz";
+  vsdm::write_file_atomic(half, gz.substr(0, gz.size() / 2));
   try {
-    vsdm::gunzip(gz.substr(0, gz.size() / 2), "half.inr.gz");
+    vsdm::read_label_image(half);
     FAIL("no error");
   } catch (const ParseError& e) {
-    CHECK(e.what() == std::string("half.inr.gz: expected more gzip data, found end of file (truncated .gz)"));
-  }
-  std::string broken = gz;
-  broken[10] = static_cast<char>(broken[10] ^ 0x5a);
-  broken[11] = static_cast<char>(broken[11] ^ 0x5a);
-  try {
-    vsdm::gunzip(broken, "broken.inr.gz");
-    FAIL("no error");
-  } catch (const ParseError& e) {
-    CHECK(std::string(e.message()).rfind("corrupt gzip data: ", 0) == 0);
-  }
-  try {
-    vsdm::gunzip(gz + "trailing", "t.gz");
-    FAIL("no error");
-  } catch (const ParseError& e) {
-    CHECK(e.message() == "expected the end of the file after the gzip data, found 8 more bytes");
-  }
-  try {
-    vsdm::gunzip(gz, "bomb.gz", 100);
-    FAIL("no error");
-  } catch (const ParseError& e) {
-    CHECK(e.message() == "decompresses to more than 100 bytes");
+    CHECK(e.what() == half + ": expected more gzip data, found end of file (truncated .gz)");
   }
 }
 
