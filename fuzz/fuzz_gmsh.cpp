@@ -1,5 +1,5 @@
 // libFuzzer harness for the Gmsh reader (io/mesh/gmsh_reader.h), formats 2.x and
-// 4.1. Bad input must end in a ParseError; anything else that escapes is a
+// 4.1, ASCII and binary (both byte orders). Bad input must end in a ParseError; anything else that escapes is a
 // bug. An accepted mesh must be well formed and survive write_gmsh22_string
 // + read_gmsh unchanged (so a 4.1 file also goes through 2.2).
 

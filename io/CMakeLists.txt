@@ -19,7 +19,9 @@ add_library(vsdm_io
   mesh/vtu_data_array.cpp
   mesh/vtu_reader.cpp
   mesh/vtu_writer.cpp
+  mesh/gmsh_mesh.cpp
   mesh/gmsh_reader.cpp
+  mesh/gmsh_binary_reader.cpp
   mesh/gmsh_writer.cpp
   mesh/tetgen_reader.cpp
   mesh/tetgen_writer.cpp

@@ -48,6 +48,7 @@ add_executable(test_io
   io/mesh/vtu_writer.cpp
   io/mesh/vtu_reader.cpp
   io/mesh/gmsh.cpp
+  io/mesh/gmsh_binary.cpp
   io/mesh/tetgen.cpp
   io/mesh/round_trip.cpp
   io/surface/surface_io.cpp

@@ -1,5 +1,6 @@
 #pragma once
-// Gmsh .msh ASCII reader, format 2.2 (and 2.0/2.1) and 4.1. Node tags may be
+// Gmsh .msh reader, format 2.2 (and 2.0/2.1) and 4.1, ASCII and binary
+// (io/mesh/gmsh_binary_reader.h: either byte order). Node tags may be
 // sparse; 4-node tetrahedra (type 4) are read, lower-dimensional elements are
 // skipped and counted, other 3D elements are an error. The label is the
 // physical tag (2.2: first tag; 4.1: the volume entity's physical tag from
@@ -18,8 +19,10 @@ namespace vsdm {
 /// edge nodes stay as vertices no tet uses. Parametric nodes (4.1) are read,
 /// their parametric coordinates dropped. Unknown sections are skipped (noted).
 /// info (optional) gets format Gmsh, version "2.0"/"2.1"/"2.2"/"4.1" and the notes.
-/// @throws ParseError (source_name, line, "expected X, found Y") on bad input,
-///         including binary files, other versions and no tetrahedron at all.
+/// Binary files get a first note "binary, little endian" (or big).
+/// @throws ParseError (source_name, line, "expected X, found Y"; binary
+///         files: line 0 and "at byte N: ...") on bad input, including
+///         other versions and no tetrahedron at all.
 TetMesh read_gmsh(std::string_view text, const std::string& source_name, ReadInfo* info = nullptr);
 
 }  // namespace vsdm

@@ -383,9 +383,13 @@ TEST_CASE("gmsh: node references and tags", "[gmsh]") {
 }
 
 TEST_CASE("gmsh: header, versions and sections", "[gmsh]") {
-  require_gmsh_error(replace(kSmall22, "2.2 0 8", "2.2 1 8"), 2,
-                     "expected file type 0 (ASCII; binary .msh files are not supported), found '1'");
-  require_gmsh_error(replace(kMixed41, "4.1 0 8", "4.1 1 8"), 2, "binary");
+  // File type 1 is binary (tests/io/mesh/gmsh_binary.cpp): an ASCII body
+  // fails its byte-order check.
+  require_gmsh_error(replace(kSmall22, "2.2 0 8", "2.2 1 8"), 0,
+                     "at byte 20: expected the binary integer 1 (the byte-order check of a binary .msh file)");
+  require_gmsh_error(replace(kMixed41, "4.1 0 8", "4.1 1 8"), 0, "the byte-order check");
+  require_gmsh_error(replace(kSmall22, "2.2 0 8", "2.2 2 8"), 2,
+                     "expected file type (0 ASCII, 1 binary) in [0, 1], found '2'");
   for (const char* v : {"3.0", "4.0", "4", "1.0", "4.2", "x"})
     require_gmsh_error(replace(kSmall22, "2.2 0 8", std::string(v) + " 0 8"), 2,
                        "expected format version 2.0, 2.1, 2.2 or 4.1, found '" + std::string(v) +
