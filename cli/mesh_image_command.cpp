@@ -11,12 +11,12 @@
 #include "cli/report.h"
 #include "io/common/file_util.h"
 #include "io/json/json_writer.h"
+#include "io/image/image_io.h"
 #include "io/image/label_image.h"
 #include "io/mesh/mesh_io.h"
 #include "io/organ/organ_model.h"
 #include "io/common/parse_error.h"
 #include "io/common/sha256.h"
-#include "io/common/zlib_stream.h"
 #include "kernel/exact/census.h"
 #include "kernel/mesh/validation.h"
 #include "vsdm_version.h"
@@ -215,24 +215,43 @@ std::string label_list(const std::vector<std::int32_t>& labels) {
 
 struct Input {
   std::string path;
-  std::size_t bytes = 0;
-  std::string sha;
-  InrInfo info;
+  ImageInfo info;
   LabelImage image;
 };
+
+std::string affine_text(const Affine3& a) {
+  std::string t;
+  for (std::size_t r = 0; r < 3; ++r) {
+    t += r ? ", [" : "[[";
+    for (std::size_t c = 0; c < 4; ++c) t += (c ? ", " : "") + fmt("%.6g", a[r][c]);
+    t += "]";
+  }
+  return t + "]";
+}
 
 void input_json(JsonWriter& j, const Input& in, const std::string& error) {
   j.key("input").begin_object();
   j.key("path").value(in.path);
-  j.key("bytes").value(static_cast<std::uint64_t>(in.bytes));
-  j.key("sha256").value(in.sha);
+  const std::size_t bytes = in.info.files.empty() ? 0 : in.info.files.front().bytes;
+  j.key("bytes").value(static_cast<std::uint64_t>(bytes));
+  j.key("sha256").value(in.info.files.empty() ? std::string() : in.info.files.front().sha256);
+  j.key("files").begin_array();
+  for (const ImageInfo::File& f : in.info.files) {
+    j.begin_object();
+    j.key("path").value(f.path);
+    j.key("bytes").value(static_cast<std::uint64_t>(f.bytes));
+    j.key("sha256").value(f.sha256);
+    j.end_object();
+  }
+  j.end_array();
   if (!error.empty()) {
     j.key("error").value(error);
   } else {
-    j.key("format").value("INR");
+    j.key("format").value(in.info.format);
     j.key("gzip").value(in.info.gzip);
     j.key("type").value(in.info.type);
     j.key("bits").value(in.info.bits);
+    j.key("big_endian").value(in.info.big_endian);
     j.key("dims").begin_array().value(in.image.nx).value(in.image.ny).value(in.image.nz).end_array();
     j.key("spacing").begin_array();
     for (double s : in.image.spacing) j.value(s);
@@ -240,6 +259,16 @@ void input_json(JsonWriter& j, const Input& in, const std::string& error) {
     j.key("origin").begin_array();
     for (double s : in.image.origin) j.value(s);
     j.end_array();
+    // Voxel index -> world mm, as a 4 x 4 matrix (rows).
+    j.key("affine").begin_array();
+    for (const auto& row : in.image.affine) {
+      j.begin_array();
+      for (double x : row) j.value(x);
+      j.end_array();
+    }
+    j.begin_array().value(0.0).value(0.0).value(0.0).value(1.0).end_array();
+    j.end_array();
+    j.key("affine_source").value(in.info.affine_source);
     j.key("notes").begin_array();
     for (const std::string& n : in.info.notes) j.value(n);
     j.end_array();
@@ -275,7 +304,8 @@ int run_mesh_image(const Args& args) {
                   {"organ", "inner", "size", "inner-size", "facet-distance", "bulk-label", "seed", "report", "closing",
                    "max-closing", "max-vertices", "max-ids", "chords"},
                   {"no-repair", "detach-inner", "quiet"});
-  if (o.positional().size() != 2) throw UsageError{"mesh-image takes an image (.inr, .inr.gz) and an output mesh"};
+  if (o.positional().size() != 2)
+    throw UsageError{"mesh-image takes an image (.inr, .nii, .hdr/.img, .mgh, .mgz; .gz too) and an output mesh"};
   const std::string& image_path = o.positional()[0];
   const std::string& out_path = o.positional()[1];
   OrganModelOptions mo;
@@ -318,14 +348,9 @@ int run_mesh_image(const Args& args) {
   auto t0 = std::chrono::steady_clock::now();
   Input in;
   in.path = image_path;
+  in.info.want_sha256 = true;
   try {
-    std::string data = read_file(image_path);
-    in.bytes = data.size();
-    in.sha = sha256_hex(data);
-    const bool gz = is_gzip(data);
-    if (gz) data = gunzip(data, image_path);
-    in.image = parse_inr(data, image_path, &in.info);
-    in.info.gzip = gz;
+    in.image = read_image(image_path, &in.info);
   } catch (const ParseError& e) {
     input_json(j, in, e.what());
     return stop(j, report, kUnreadable, std::string("NOT WRITTEN: the image cannot be read: ") + e.what(), text,
@@ -333,11 +358,16 @@ int run_mesh_image(const Args& args) {
   }
   const double read_ms = ms_since(t0);
   input_json(j, in, "");
+  const std::string sha = in.info.files.front().sha256;
   text += "  image      " + std::to_string(in.image.nx) + " x " + std::to_string(in.image.ny) + " x " +
           std::to_string(in.image.nz) + " voxels of " + fmt("%g", in.image.spacing[0]) + " x " +
-          fmt("%g", in.image.spacing[1]) + " x " + fmt("%g", in.image.spacing[2]) + " mm, " + in.info.type + " " +
-          std::to_string(in.info.bits) + " bits" + (in.info.gzip ? ", gzip" : "") + ", sha256 " +
-          in.sha.substr(0, 16) + "...\n";
+          fmt("%g", in.image.spacing[1]) + " x " + fmt("%g", in.image.spacing[2]) + " mm, " + in.info.format + " " +
+          in.info.type + (in.info.format == "INR" ? " " + std::to_string(in.info.bits) + " bits" : std::string()) +
+          (in.info.gzip ? ", gzip" : "") + ", sha256 " + sha.substr(0, 16) + "...\n";
+  if (!world_is_grid(in.image))
+    text += "  affine     " + in.info.affine_source + ": voxel -> world mm " + affine_text(in.image.affine) + "\n";
+  else if (in.info.format != "INR")
+    text += "  affine     " + in.info.affine_source + ": the grid frame is the world\n";
   for (const std::string& n : in.info.notes) text += "  note       " + n + "\n";
   progress("read " + std::to_string(in.image.nx) + " x " + std::to_string(in.image.ny) + " x " +
            std::to_string(in.image.nz) + " voxels");
@@ -405,6 +435,11 @@ int run_mesh_image(const Args& args) {
           (model.manifold ? ", manifold" : ", not manifold (surfaces meet)") + ", seed " + std::to_string(mo.seed) +
           "; seeded from " + std::to_string(st.seed_components) + " image components (" +
           std::to_string(st.initial_points) + " initial points)\n";
+  if (model.world.applied)
+    text += "  world      meshed in the grid frame, then carried into world mm by the affine (determinant " +
+            fmt("%.6g", model.world.determinant) +
+            (model.world.reoriented ? " < 0, a mirror: vertices 2 and 3 of every tet swapped to keep it positive)\n"
+                                    : ")\n");
 
   j.key("repairs").begin_object();
   j.key("organ_before");
@@ -462,6 +497,11 @@ int run_mesh_image(const Args& args) {
   j.key("tets").value(static_cast<std::uint64_t>(model.mesh.tets.size()));
   j.key("vertices").value(static_cast<std::uint64_t>(model.mesh.points.size()));
   j.key("reordered_tets").value(static_cast<std::uint64_t>(st.reordered));
+  j.key("world").begin_object();
+  j.key("affine_applied").value(model.world.applied);
+  j.key("determinant").value(model.world.determinant);
+  j.key("reoriented").value(model.world.reoriented);
+  j.end_object();
   j.end_object();
 
   progress("meshed: " + std::to_string(model.mesh.points.size()) + " vertices, " +

@@ -53,6 +53,8 @@ vsdm_add_fuzzer(fuzz_chords vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # Kernel regions of link polyhedra against a rational vertex-enumeration oracle.
 vsdm_add_fuzzer(fuzz_link_kernel vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 vsdm_add_fuzzer(fuzz_inr vsdm_io)
+# NIfTI-1/2, Analyze 7.5 and MGH: parse, write NIfTI-2, read back bit for bit.
+vsdm_add_fuzzer(fuzz_image vsdm_io)
 vsdm_add_fuzzer(fuzz_surface_io vsdm_io)
 vsdm_add_fuzzer(fuzz_json vsdm_io)
 # The surface predicates (ray crossings, radial-bijection certificate) against GMP rationals.

@@ -30,8 +30,12 @@ add_library(vsdm_io
   # json/: reports and target descriptions
   json/json_writer.cpp
   json/json_reader.cpp
-  # image/: label images (INR, .inr.gz)
+  # image/: label images (INR, NIfTI-1/2, Analyze 7.5, MGH; gzip)
   image/label_image.cpp
+  image/voxel_data.cpp
+  image/nifti_image.cpp
+  image/mgh_image.cpp
+  image/image_io.cpp
   # organ/, the part without CGAL: segmentation repairs (vsdm_organ has the rest)
   organ/voxel_repair.cpp     # digital topology and the mask repairs
   organ/organ_image.cpp      # the organ and structures: labels, repairs, crop

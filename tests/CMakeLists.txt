@@ -55,6 +55,9 @@ add_executable(test_io
   io/json/json_writer.cpp
   io/json/json_reader.cpp
   io/image/label_image.cpp
+  io/image/nifti_image.cpp
+  io/image/mgh_image.cpp
+  io/image/image_io.cpp
 )
 target_link_libraries(test_io PRIVATE vsdm_test_main vsdm_io)
 catch_discover_tests(test_io EXTRA_ARGS --warn NoTests)

@@ -12,6 +12,7 @@
 #include "io/common/parse_error.h"
 #include "io/common/text_scanner.h"
 #include "io/common/zlib_stream.h"
+#include "io/image/voxel_data.h"
 
 namespace vsdm {
 
@@ -25,8 +26,54 @@ LabelImage make_label_image(std::int64_t nx, std::int64_t ny, std::int64_t nz, s
   img.nz = nz;
   img.spacing = spacing;
   img.origin = origin;
+  img.affine = grid_affine(spacing, origin);
   img.labels.assign(img.size(), 0);
   return img;
+}
+
+Affine3 grid_affine(const std::array<double, 3>& spacing, const std::array<double, 3>& origin) {
+  Affine3 a{};
+  for (std::size_t r = 0; r < 3; ++r) {
+    a[r][r] = spacing[r];
+    a[r][3] = origin[r];
+  }
+  return a;
+}
+
+bool world_is_grid(const LabelImage& image) { return image.affine == grid_affine(image.spacing, image.origin); }
+
+double affine_determinant(const Affine3& a) {
+  return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+         a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+}
+
+void set_world_affine(LabelImage& image, const Affine3& a) {
+  for (const auto& row : a)
+    for (const double x : row)
+      if (!std::isfinite(x)) throw std::invalid_argument("the voxel-to-world affine has a non-finite entry");
+  const double det = affine_determinant(a);
+  if (!std::isfinite(det) || det == 0) throw std::invalid_argument("the voxel-to-world affine is singular");
+  bool diagonal = true;
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t c = 0; c < 3; ++c)
+      if (r == c ? !(a[r][c] > 0) : a[r][c] != 0) diagonal = false;
+  for (std::size_t c = 0; c < 3; ++c) {
+    image.spacing[c] = diagonal ? a[c][c] : std::sqrt(a[0][c] * a[0][c] + a[1][c] * a[1][c] + a[2][c] * a[2][c]);
+    image.origin[c] = diagonal ? a[c][3] : 0.0;
+  }
+  image.affine = a;
+}
+
+Point3 grid_to_world(const LabelImage& image, const Point3& p) {
+  if (world_is_grid(image)) return p;
+  // The grid frame is index * spacing + origin.
+  double index[3];
+  for (std::size_t c = 0; c < 3; ++c) index[c] = (p[c] - image.origin[c]) / image.spacing[c];
+  Point3 w;
+  for (std::size_t r = 0; r < 3; ++r)
+    w[r] = image.affine[r][0] * index[0] + image.affine[r][1] * index[1] + image.affine[r][2] * index[2] +
+           image.affine[r][3];
+  return w;
 }
 
 namespace {
@@ -74,7 +121,7 @@ Header scan_header(std::string_view bytes, const std::string& name) {
 
   const auto first = next_line();
   if (!first || trim(*first) != kMagic) {
-    const std::string expected = "'#INRIMAGE-4#{' (an INR label image; convert other formats to .inr first)";
+    const std::string expected = "'#INRIMAGE-4#{' (an INR label image)";
     if (!first) throw ParseError(name, 1, "expected " + expected + ", found end of file");
     fail(name, 1, expected, *first);
   }
@@ -153,62 +200,6 @@ double real_value(const std::optional<Field>& f, const char* key, const std::str
 
 enum class Kind { Unsigned, Signed, Float };
 
-// Reads voxel n of the data as a double-free integer or floating value and
-// stores it as an int32 label; the caller names the failure.
-template <typename Word>
-Word load(const unsigned char* p, bool swap) {
-  unsigned char b[sizeof(Word)];
-  if (swap)
-    for (std::size_t i = 0; i < sizeof(Word); ++i) b[i] = p[sizeof(Word) - 1 - i];
-  else
-    std::memcpy(b, p, sizeof(Word));
-  Word w;
-  std::memcpy(&w, b, sizeof(Word));
-  return w;
-}
-
-bool host_is_big_endian() {
-  const std::uint16_t one = 1;
-  unsigned char b[2];
-  std::memcpy(b, &one, 2);
-  return b[0] == 0;
-}
-
-std::string voxel_name(const LabelImage& img, std::size_t n) {
-  const std::int64_t i = static_cast<std::int64_t>(n) % img.nx;
-  const std::int64_t j = (static_cast<std::int64_t>(n) / img.nx) % img.ny;
-  const std::int64_t k = static_cast<std::int64_t>(n) / (img.nx * img.ny);
-  return "voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) + ")";
-}
-
-template <typename Word>
-void convert_integers(LabelImage& img, const unsigned char* data, bool swap, const std::string& name,
-                      const std::string& type) {
-  const std::size_t n = img.size();
-  for (std::size_t v = 0; v < n; ++v) {
-    const Word w = load<Word>(data + v * sizeof(Word), swap);
-    if constexpr (sizeof(Word) >= 4) {
-      if (w > static_cast<Word>(std::numeric_limits<std::int32_t>::max()) ||
-          (std::numeric_limits<Word>::is_signed && w < static_cast<Word>(std::numeric_limits<std::int32_t>::min())))
-        throw ParseError(name, 0, voxel_name(img, v) + " holds " + std::to_string(w) + " (" + type +
-                                      "), outside the int32 range of labels");
-    }
-    img.labels[v] = static_cast<std::int32_t>(w);
-  }
-}
-
-template <typename Word>
-void convert_floats(LabelImage& img, const unsigned char* data, bool swap, const std::string& name) {
-  const std::size_t n = img.size();
-  for (std::size_t v = 0; v < n; ++v) {
-    const double w = static_cast<double>(load<Word>(data + v * sizeof(Word), swap));
-    if (!(w >= -2147483648.0 && w <= 2147483647.0) || std::floor(w) != w)
-      throw ParseError(name, 0, voxel_name(img, v) + " holds " + format_double(w) +
-                                    ": a label image needs whole-number labels in int32 range (TYPE=float)");
-    img.labels[v] = static_cast<std::int32_t>(w);
-  }
-}
-
 }  // namespace
 
 LabelImage parse_inr(std::string_view bytes, const std::string& name, InrInfo* info) {
@@ -268,24 +259,16 @@ LabelImage parse_inr(std::string_view bytes, const std::string& name, InrInfo* i
                          std::to_string(img.nz) + " voxels of " + std::to_string(bits) + " bits), found " +
                          std::to_string(have) + (have < need ? " (truncated?)" : ""));
 
-  img.labels.resize(static_cast<std::size_t>(voxels));
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data() + h.bytes);
-  const bool swap = big != host_is_big_endian();
   const std::string type = std::string(h.type->value) + " " + std::to_string(bits) + " bits";
-  if (kind == Kind::Unsigned) {
-    if (bits == 8) convert_integers<std::uint8_t>(img, data, swap, name, type);
-    else if (bits == 16) convert_integers<std::uint16_t>(img, data, swap, name, type);
-    else if (bits == 32) convert_integers<std::uint32_t>(img, data, swap, name, type);
-    else convert_integers<std::uint64_t>(img, data, swap, name, type);
-  } else if (kind == Kind::Signed) {
-    if (bits == 8) convert_integers<std::int8_t>(img, data, swap, name, type);
-    else if (bits == 16) convert_integers<std::int16_t>(img, data, swap, name, type);
-    else if (bits == 32) convert_integers<std::int32_t>(img, data, swap, name, type);
-    else convert_integers<std::int64_t>(img, data, swap, name, type);
-  } else {
-    if (bits == 32) convert_floats<float>(img, data, swap, name);
-    else convert_floats<double>(img, data, swap, name);
-  }
+  static const VoxelType kTypes[3][4] = {
+      {VoxelType::UInt8, VoxelType::UInt16, VoxelType::UInt32, VoxelType::UInt64},
+      {VoxelType::Int8, VoxelType::Int16, VoxelType::Int32, VoxelType::Int64},
+      {VoxelType::Float32, VoxelType::Float32, VoxelType::Float32, VoxelType::Float64}};
+  const int width = bits == 8 ? 0 : bits == 16 ? 1 : bits == 32 ? 2 : 3;
+  decode_voxels(img, data, kTypes[static_cast<int>(kind)][width], big, {}, name,
+                kind == Kind::Float ? std::string("TYPE=float") : type);
+  img.affine = grid_affine(img.spacing, img.origin);
 
   if (info) {
     info->type = std::string(h.type->value);

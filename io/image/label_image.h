@@ -3,8 +3,16 @@
 // CGAL, medInria and the MRI tools use for it, plain or gzip-compressed.
 //
 // Voxel (i, j, k) is the sample at origin + (i*vx, j*vy, k*vz) millimetres
-// (CGAL's Image_3 convention: the labelled function is interpolated between
-// samples); labels are stored x fastest: index = i + nx * (j + ny * k).
+// in the image's grid frame (CGAL's Image_3 convention: the labelled function
+// is interpolated between samples), the frame Mesh_3 meshes in; labels are
+// stored x fastest: index = i + nx * (j + ny * k).
+//
+// The image's affine maps voxel indices to world millimetres, as the file
+// says (NIfTI's sform or qform, MGH's vox2ras): world = A (i, j, k, 1). For
+// INR and Analyze it is the grid frame itself. For an oblique or flipped
+// affine the grid frame has the affine's column lengths as spacing and the
+// origin at 0, so sizes in the grid frame are millimetres (exactly so unless
+// the affine shears), and grid_to_world() carries a mesh into world space.
 //
 // An INR file is a text header of KEY=VALUE lines that starts with
 // "#INRIMAGE-4#{", ends with a line "##}" and is padded with newlines to a
@@ -34,11 +42,16 @@
 
 namespace vsdm {
 
+/// Voxel index -> world mm: rows of a 3x4 matrix, world = A (i, j, k, 1).
+using Affine3 = std::array<std::array<double, 4>, 3>;
+
 struct LabelImage {
   std::int64_t nx = 0, ny = 0, nz = 0;
-  std::array<double, 3> spacing{1.0, 1.0, 1.0};  ///< VX, VY, VZ (mm), > 0
-  std::array<double, 3> origin{0.0, 0.0, 0.0};   ///< TX, TY, TZ (mm): voxel (0,0,0)
+  std::array<double, 3> spacing{1.0, 1.0, 1.0};  ///< VX, VY, VZ (mm), > 0: the grid frame
+  std::array<double, 3> origin{0.0, 0.0, 0.0};   ///< TX, TY, TZ (mm): voxel (0,0,0) in the grid frame
   std::vector<std::int32_t> labels;              ///< nx*ny*nz labels, x fastest
+  /// Voxel index -> world mm, as the file says; the grid frame for INR.
+  Affine3 affine{{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}}};
 
   std::size_t size() const { return static_cast<std::size_t>(nx * ny * nz); }
   std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k) const {
@@ -52,8 +65,28 @@ struct LabelImage {
   }
 };
 
+/// The affine of the grid frame: diag(spacing), then origin.
+Affine3 grid_affine(const std::array<double, 3>& spacing, const std::array<double, 3>& origin);
+
+/// True when world and grid frame are the same (the affine is diag(spacing)
+/// and origin, bit for bit): no transform is needed after meshing.
+bool world_is_grid(const LabelImage& image);
+
+/// Sets the affine and the grid frame that goes with it: an affine whose
+/// linear part is a positive diagonal is the grid frame itself (spacing the
+/// diagonal, origin the translation); any other has spacing = the lengths
+/// of its columns and origin 0. std::invalid_argument for a non-finite or
+/// singular affine.
+void set_world_affine(LabelImage& image, const Affine3& affine);
+
+/// A point of the grid frame (a vertex Mesh_3 made) in world mm.
+Point3 grid_to_world(const LabelImage& image, const Point3& p);
+
+/// The determinant of the affine's linear part (< 0: a mirror).
+double affine_determinant(const Affine3& a);
+
 /// An empty (all 0) image of the given size; std::invalid_argument for a
-/// non-positive dimension.
+/// non-positive dimension. Its affine is the grid frame.
 LabelImage make_label_image(std::int64_t nx, std::int64_t ny, std::int64_t nz,
                             std::array<double, 3> spacing = {1.0, 1.0, 1.0},
                             std::array<double, 3> origin = {0.0, 0.0, 0.0});

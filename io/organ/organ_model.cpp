@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
+
+#include "kernel/exact/census.h"
 
 namespace vsdm {
 
@@ -66,6 +69,25 @@ OrganModel build_organ_model(const LabelImage& image, const OrganModelOptions& o
   if (!has(opt.spec.bulk_label))
     throw OrganDataError("the bulk (label " + std::to_string(opt.spec.bulk_label) +
                          ") is missing from the mesh: the internal structures fill the organ");
+
+  // Into world millimetres. A mirror (determinant < 0) reverses every tet's
+  // orientation: swapping two vertices keeps each tet positive. The census
+  // then checks the rounding of the transform left every tet positive.
+  if (!world_is_grid(image)) {
+    say("to world coordinates: the image's voxel-to-world affine");
+    for (Point3& p : m.mesh.points) p = grid_to_world(image, p);
+    m.world.applied = true;
+    m.world.determinant = affine_determinant(image.affine);
+    if (m.world.determinant < 0) {
+      for (Tet& t : m.mesh.tets) std::swap(t[2], t[3]);
+      m.world.reoriented = true;
+    }
+    const Census c = exact_census(m.mesh);
+    if (!c.all_positive())
+      throw OrganDataError("the image's affine made " + std::to_string(c.negative + c.zero) +
+                           " tets non-positive in world coordinates (rounding of nearly flat tets); try another --seed "
+                           "or --size");
+  }
   return m;
 }
 

@@ -145,9 +145,9 @@ TEST_CASE("INR: the bad-input catalogue, each with its line and message", "[inr]
   const auto with = [](const std::string& fields) { return header(fields); };
   const std::string base = "XDIM=10\nYDIM=10\nZDIM=10\nTYPE=unsigned fixed\nPIXSIZE=8 bits\nCPU=decm\n";
   const Bad cases[] = {
-      {"", 1, "expected '#INRIMAGE-4#{' (an INR label image; convert other formats to .inr first), found end of file"},
+      {"", 1, "expected '#INRIMAGE-4#{' (an INR label image), found end of file"},
       {"P5\n10 10\n", 1,
-       "expected '#INRIMAGE-4#{' (an INR label image; convert other formats to .inr first), found 'P5'"},
+       "expected '#INRIMAGE-4#{' (an INR label image), found 'P5'"},
       {"#INRIMAGE-4#{\nXDIM=10\n", 2, "expected a line '##}' ending the header, found end of file"},
       {with("XDIM=ten\n") + voxels, 2, "expected a whole number in [1, 65535] for XDIM, found 'ten'"},
       {with("XDIM=0\n") + voxels, 2, "expected a whole number in [1, 65535] for XDIM, found '0'"},
