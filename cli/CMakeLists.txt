@@ -1,6 +1,7 @@
 # The vsdm command-line tool: a thin layer over the libraries.
 add_executable(vsdm
   main.cpp
+  command_specs.cpp         # every command's usage and options (--help)
   options.cpp
   report.cpp
   check_command.cpp

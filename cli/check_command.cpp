@@ -163,7 +163,7 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
 }
 
 int run_check(const Args& args) {
-  const Options o(args, {"json", "inner", "max-ids"}, {"require-ball", "quiet"});
+  const Options o(args, command_spec("check"));
   if (o.positional().size() != 1) throw UsageError{"check takes exactly one mesh file"};
   CheckOptions opt;
   for (const std::string& s : o.values("inner")) opt.structures.push_back(parse_label_list("inner", s));

@@ -13,7 +13,7 @@
 
 namespace vsdm::cli {
 int run_convert(const Args& args) {
-  const Options o(args, {}, {"reorient", "ascii"});
+  const Options o(args, command_spec("convert"));
   if (o.positional().size() != 2) throw UsageError{"convert takes an input and an output file"};
   const std::string& in = o.positional()[0];
   const std::string& out = o.positional()[1];

@@ -18,7 +18,7 @@ namespace vsdm::cli {
 
 int run_demo(const Args& args) {
   namespace fs = std::filesystem;
-  const Options o(args, {"keep", "size", "seed"}, {});
+  const Options o(args, command_spec("demo"));
   if (!o.positional().empty()) throw UsageError{"demo takes no positional argument"};
   const std::string size = std::to_string(o.int_value("size", 5000, 2000, 5000000));
   const std::string seed = std::to_string(o.int_value("seed", 1, 0, INT64_MAX));

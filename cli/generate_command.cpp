@@ -11,7 +11,7 @@
 namespace vsdm::cli {
 
 int run_generate(const Args& args) {
-  const Options o(args, {"n", "size", "jitter", "seed", "flip", "label"}, {"ascii"});
+  const Options o(args, command_spec("generate"));
   if (o.positional().size() != 2 || o.positional()[0] != "cube")
     throw UsageError{"generate takes a shape (cube) and an output file"};
   CubeMeshOptions c;
@@ -22,7 +22,7 @@ int run_generate(const Args& args) {
   c.label = static_cast<std::int32_t>(o.int_value("label", 1, INT32_MIN, INT32_MAX));
   TetMesh mesh = make_cube_mesh(c);
   for (const std::string& f : o.values("flip")) {
-    Options one({"--flip", f}, {"flip"}, {});
+    const Options one({"--flip", f}, command_spec("generate"));
     const auto t = one.int_value("flip", 0, 0, static_cast<std::int64_t>(mesh.tets.size()) - 1);
     flip_tet(mesh, static_cast<std::size_t>(t));
   }

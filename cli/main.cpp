@@ -4,89 +4,83 @@
 #include <exception>
 #include <string>
 
+#include "cli/command_specs.h"
 #include "cli/commands.h"
 #include "vsdm_version.h"
 
 namespace {
 
-const char* kUsageText =
-    "usage: vsdm <command> [options]\n"
-    "\n"
-    "commands:\n"
-    "  check MESH [--json REPORT] [--inner LABELS]... [--require-ball] [--max-ids N] [--quiet]\n"
-    "      validate a tet mesh and certify its orientation with exact predicates\n"
-    "  convert IN OUT [--reorient] [--ascii]\n"
-    "      convert between formats (.mesh .vtk .vtu .msh .node/.ele);\n"
-    "      --reorient makes the tets' vertex order consistent, most tets positive\n"
-    "  generate cube OUT [--n N] [--size S] [--jitter J] [--seed S] [--flip T]... [--label L]\n"
-    "      write a generated cube mesh (6 n^3 tets); --jitter moves inner vertices\n"
-    "      (tangling it above ~0.3), --flip swaps two vertices of a tet (mixed order)\n"
-    "  untangle IN OUT [--fix boundary|interfaces|labels:L,..|none]... [--report R.json]\n"
-    "           [--max-rounds N] [--max-ids N] [--quiet]\n"
-    "      remove inverted tets by moving free vertices into their kernel regions\n"
-    "      (Correction method 1); exit 0 only when OUT certifies clean\n"
-    "  mesh-image IMAGE OUT [--organ LABELS] [--inner LABELS]... [--size MM] [--bulk-label L]\n"
-    "             [--seed S] [--report R.json] [--no-repair] [--detach-inner] [--quiet] ...\n"
-    "      a labelled tet mesh from a segmentation (.inr, .inr.gz): repairs (largest\n"
-    "      component, closing, cavities), CGAL Mesh_3, then the file is certified;\n"
-    "      exit 0 only when it is mappable to a ball\n"
-    "  phantom OUT [--size TETS] [--seed S] [--report R.json] [--quiet]\n"
-    "      the built-in brain-like phantom with two putamina (labels 1, 12, 51)\n"
-    "  split-chords IN OUT --inner LABELS [--inner LABELS]... [--report R.json] [--quiet]\n"
-    "      split every edge outside a structure joining two of its surface vertices (an\n"
-    "      outer chord, which vSDM cannot map onto a convex target); mesh-image and\n"
-    "      phantom do it by default\n"
-    "  demo [--keep DIR]\n"
-    "      the main job on built-in input: phantom -> map -> certified map and Table 1\n"
-    "  map-surface MODEL TARGET OUT [--landmarks F] [--report R.json] [--seed S] [--mu-s M]\n"
-    "              [--psi-s P] [--no-m4] [--m1-iterations K] [--m2-max-sweeps N] [--m4-sweeps N] [--quiet]\n"
-    "      map a closed genus-0 surface (.off .obj .stl, or a tet mesh's boundary) onto a target\n"
-    "      (sphere or ellipsoid as .json, or a surface file) without foldovers (mSDM m1-m4);\n"
-    "      writes OUT, reads it back and certifies it with exact predicates\n"
-    "  map MODEL --target T.json|TARGET.mesh -o OUT [--report R.json] [--vtu V.vtu] [--seed S]\n"
-    "      [--threads N] [--mu-v X] [--sweeps N] [--fill F] [--inner-margin M] [--inner-attempts N]\n"
-    "      [--quiet]\n"
-    "      vSDM (steps v1-v8): map a labelled tet mesh onto a ball holding ellipsoids, its\n"
-    "      outer surface onto the outer target and each inner structure onto its own;\n"
-    "      writes OUT, reads it back and certifies it (zero inverted tets, exact predicates)\n"
-    "  help | --help, version | --version\n"
-    "\n"
-    "exit status: 0 certified, 1 inverted or degenerate tets, 2 usage, 3 invalid mesh,\n"
-    "             4 unreadable input, 5 output error, 6 internal error\n";
+using vsdm::cli::Args;
+
+struct Command {
+  const char* name;
+  int (*run)(const Args&);
+};
+
+// The dispatch table. Each command's usage and options are declared in
+// cli/command_specs.cpp under the same name.
+constexpr Command kCommands[] = {
+    {"check", vsdm::cli::run_check},           {"convert", vsdm::cli::run_convert},
+    {"generate", vsdm::cli::run_generate},     {"untangle", vsdm::cli::run_untangle},
+    {"mesh-image", vsdm::cli::run_mesh_image}, {"phantom", vsdm::cli::run_phantom},
+    {"split-chords", vsdm::cli::run_split_chords}, {"demo", vsdm::cli::run_demo},
+    {"map-surface", vsdm::cli::run_map_surface}, {"map", vsdm::cli::run_map},
+};
+
+// The table and the specs name the same commands; otherwise a command would
+// run without help, or help would name a command that does not run.
+std::string table_mismatch() {
+  for (const Command& c : kCommands)
+    if (!vsdm::cli::find_command_spec(c.name)) return std::string("command '") + c.name + "' has no usage in cli/command_specs.cpp";
+  for (const vsdm::cli::CommandSpec& s : vsdm::cli::command_specs()) {
+    bool found = false;
+    for (const Command& c : kCommands) found = found || std::string(c.name) == s.name;
+    if (!found) return std::string("usage of '") + s.name + "' declared, but no such command in cli/main.cpp";
+  }
+  return {};
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace vsdm::cli;
+  if (const std::string bad = table_mismatch(); !bad.empty()) {
+    std::fprintf(stderr, "vsdm: internal error: %s\n", bad.c_str());
+    return kInternal;
+  }
   if (argc < 2) {
-    std::fputs(kUsageText, stderr);
+    std::fputs(overview_help().c_str(), stderr);
     return kUsage;
   }
   const std::string cmd = argv[1];
   const Args args(argv + 2, argv + argc);
-  try {
-    if (cmd == "check") return run_check(args);
-    if (cmd == "convert") return run_convert(args);
-    if (cmd == "generate") return run_generate(args);
-    if (cmd == "demo") return run_demo(args);
-    if (cmd == "untangle") return run_untangle(args);
-    if (cmd == "map-surface") return run_map_surface(args);
-    if (cmd == "map") return run_map(args);
-    if (cmd == "mesh-image") return run_mesh_image(args);
-    if (cmd == "phantom") return run_phantom(args);
-    if (cmd == "split-chords") return run_split_chords(args);
-    if (cmd == "help" || cmd == "--help" || cmd == "-h") {
-      std::fputs(kUsageText, stdout);
-      return kOk;
-    }
-    if (cmd == "version" || cmd == "--version") {
-      std::printf("vsdm %s\n", VSDM_VERSION_STRING);
-      return kOk;
-    }
-    std::fprintf(stderr, "vsdm: unknown command '%s'\n\n%s", cmd.c_str(), kUsageText);
+  if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+    // `vsdm help map` is `vsdm map --help`.
+    const CommandSpec* spec = args.empty() ? nullptr : find_command_spec(args.front());
+    std::fputs(spec ? command_help(*spec).c_str() : overview_help().c_str(), stdout);
+    return kOk;
+  }
+  if (cmd == "version" || cmd == "--version") {
+    std::printf("vsdm %s\n", VSDM_VERSION_STRING);
+    return kOk;
+  }
+  const Command* command = nullptr;
+  for (const Command& c : kCommands)
+    if (cmd == c.name) command = &c;
+  if (!command) {
+    std::fprintf(stderr, "vsdm: unknown command '%s'\n\n%s", cmd.c_str(), overview_help().c_str());
     return kUsage;
+  }
+  const CommandSpec& spec = command_spec(cmd);
+  if (wants_help(args)) {
+    std::fputs(command_help(spec).c_str(), stdout);
+    return kOk;
+  }
+  try {
+    return command->run(args);
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "vsdm %s: %s\n\n%s", cmd.c_str(), e.message.c_str(), kUsageText);
+    std::fprintf(stderr, "vsdm %s: %s\nusage: vsdm %s %s\n(vsdm %s --help lists the options)\n", cmd.c_str(),
+                 e.message.c_str(), cmd.c_str(), spec.synopsis, cmd.c_str());
     return kUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vsdm %s: internal error: %s\n", cmd.c_str(), e.what());

@@ -67,10 +67,7 @@ class StageProgress {
 }  // namespace
 
 int run_map(const Args& args) {
-  const Options o(args,
-                  {"target", "output", "report", "vtu", "seed", "threads", "mu-v", "fill", "sweeps", "inner-margin", "inner-attempts",
-                   "max-ids"},
-                  {"quiet"});
+  const Options o(args, command_spec("map"));
   if (o.positional().size() != 1) throw UsageError{"map takes one model (a labelled tet mesh)"};
   const std::string& model_path = o.positional()[0];
   const auto target_path = o.value("target");

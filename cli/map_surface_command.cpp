@@ -255,10 +255,7 @@ std::string stage_line(const StageReport& r) {
 }  // namespace
 
 int run_map_surface(const Args& args) {
-  const Options o(args,
-                  {"landmarks", "report", "seed", "mu-s", "psi-s", "m1-iterations", "m2-max-sweeps", "m4-sweeps",
-                   "max-ids"},
-                  {"quiet", "no-m4"});
+  const Options o(args, command_spec("map-surface"));
   if (o.positional().size() != 3) throw UsageError{"map-surface takes a model, a target and an output file"};
   const std::string& model_path = o.positional()[0];
   const std::string& target_path = o.positional()[1];

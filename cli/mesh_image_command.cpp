@@ -300,10 +300,7 @@ int stop(JsonWriter& j, const std::optional<std::string>& report, int code, cons
 }  // namespace
 
 int run_mesh_image(const Args& args) {
-  const Options o(args,
-                  {"organ", "inner", "size", "inner-size", "facet-distance", "bulk-label", "seed", "report", "closing",
-                   "max-closing", "max-vertices", "max-ids", "chords"},
-                  {"no-repair", "detach-inner", "quiet"});
+  const Options o(args, command_spec("mesh-image"));
   if (o.positional().size() != 2)
     throw UsageError{"mesh-image takes an image (.inr, .nii, .hdr/.img, .mgh, .mgz; .gz too) and an output mesh"};
   const std::string& image_path = o.positional()[0];

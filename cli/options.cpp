@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
 
 #include "io/common/double_format.h"
 #include "io/mesh/mesh_io.h"
@@ -11,14 +12,18 @@
 
 namespace vsdm::cli {
 
-Options::Options(const Args& args, const std::vector<std::string>& value_keys,
-                 const std::vector<std::string>& flag_keys) {
-  const auto has = [](const std::vector<std::string>& v, const std::string& k) {
-    return std::find(v.begin(), v.end(), k) != v.end();
+Options::Options(const Args& args, const CommandSpec& spec) : spec_(&spec) {
+  const auto is_value = [&](const std::string& k) {
+    const OptionSpec* o = spec.option(k);
+    return o && o->value;
+  };
+  const auto is_flag = [&](const std::string& k) {
+    const OptionSpec* o = spec.option(k);
+    return o && !o->value;
   };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "-o" && has(value_keys, "output")) {  // the one short option: -o FILE
+    if (a == "-o" && is_value("output")) {  // the one short option: -o FILE
       if (i + 1 >= args.size()) throw UsageError{"option -o needs a value"};
       values_.emplace_back("output", args[++i]);
       continue;
@@ -35,10 +40,10 @@ Options::Options(const Args& args, const std::vector<std::string>& value_keys,
       key = key.substr(0, eq);
       inline_value = true;
     }
-    if (has(flag_keys, key)) {
+    if (is_flag(key)) {
       if (inline_value) throw UsageError{"option --" + key + " takes no value"};
       flags_.push_back(key);
-    } else if (has(value_keys, key)) {
+    } else if (is_value(key)) {
       if (!inline_value) {
         if (i + 1 >= args.size()) throw UsageError{"option --" + key + " needs a value"};
         val = args[++i];
@@ -50,11 +55,20 @@ Options::Options(const Args& args, const std::vector<std::string>& value_keys,
   }
 }
 
+void Options::check_declared(const std::string& key, bool flag) const {
+  const OptionSpec* o = spec_->option(key);
+  if (!o || (o->value == nullptr) != flag)
+    throw std::logic_error("vsdm " + std::string(spec_->name) + ": option --" + key + " is not declared as a " +
+                           (flag ? "flag" : "value option") + " in cli/command_specs.cpp");
+}
+
 bool Options::flag(const std::string& key) const {
+  check_declared(key, true);
   return std::find(flags_.begin(), flags_.end(), key) != flags_.end();
 }
 
 std::vector<std::string> Options::values(const std::string& key) const {
+  check_declared(key, false);
   std::vector<std::string> out;
   for (const auto& kv : values_)
     if (kv.first == key) out.push_back(kv.second);
@@ -62,6 +76,7 @@ std::vector<std::string> Options::values(const std::string& key) const {
 }
 
 std::optional<std::string> Options::value(const std::string& key) const {
+  check_declared(key, false);
   std::optional<std::string> out;
   for (const auto& kv : values_)
     if (kv.first == key) out = kv.second;

@@ -16,7 +16,7 @@
 
 namespace vsdm::cli {
 int run_phantom(const Args& args) {
-  const Options o(args, {"size", "seed", "cell-size", "report", "max-ids", "chords"}, {"quiet"});
+  const Options o(args, command_spec("phantom"));
   if (o.positional().size() != 1) throw UsageError{"phantom takes an output mesh file"};
   const std::string& out_path = o.positional()[0];
   PhantomOptions po;

@@ -94,7 +94,7 @@ std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector
 }
 
 int run_split_chords(const Args& args) {
-  const Options o(args, {"inner", "chords", "report", "max-ids"}, {"quiet"});
+  const Options o(args, command_spec("split-chords"));
   if (o.positional().size() != 2) throw UsageError{"split-chords takes an input and an output mesh file"};
   const std::string& in = o.positional()[0];
   const std::string& out = o.positional()[1];

@@ -52,7 +52,7 @@ std::vector<std::uint8_t> fixed_set(const TetMesh& mesh, const MeshTopology& top
 }  // namespace
 
 int run_untangle(const Args& args) {
-  const Options o(args, {"fix", "report", "max-rounds", "max-ids"}, {"quiet"});
+  const Options o(args, command_spec("untangle"));
   if (o.positional().size() != 2) throw UsageError{"untangle takes an input and an output mesh file"};
   const std::string& in = o.positional()[0];
   const std::string& out = o.positional()[1];

@@ -95,11 +95,14 @@ catch_discover_tests(test_mapping EXTRA_ARGS --warn NoTests)
 # messages, determinism across processes, the bad-input catalogue.
 add_executable(test_cli
   cli/commands.cpp
+  cli/command_specs.cpp
   cli/map.cpp
   cli/mesh_image.cpp
 )
 target_link_libraries(test_cli PRIVATE vsdm_test_main vsdm_io ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_compile_definitions(test_cli PRIVATE VSDM_EXE="$<TARGET_FILE:vsdm>")
+# The table the parser and --help read, compiled into the test as it is into vsdm.
+target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli/command_specs.cpp)
 add_dependencies(test_cli vsdm)
 catch_discover_tests(test_cli EXTRA_ARGS --warn NoTests)
 
