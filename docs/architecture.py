@@ -21,11 +21,11 @@ INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 # What each room holds, for the picture (one line each).
 ROOMS = {
     'cli': 'the vsdm tool: options, reports, commands',
-    'io/common': 'text scanning, round-trip doubles, atomic files, SHA-256',
+    'io/common': 'text scanning, round-trip doubles, atomic files, SHA-256, zlib, XML',
     'io/mesh': 'tet meshes: MEDIT, VTK, VTU, Gmsh, TetGen',
     'io/surface': 'triangle surfaces: OFF, OBJ, STL',
     'io/json': 'reports, target descriptions',
-    'io/image': 'label images (INR)',
+    'io/image': 'label images (INR, NIfTI, Analyze, MGH)',
     'io/organ': 'segmentation repairs, Mesh_3, phantom',
     'mapping': 'the seeded RNG',
     'mapping/target': 'sphere, ellipsoid, mesh targets; v5 placement',
