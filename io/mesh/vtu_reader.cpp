@@ -280,8 +280,11 @@ void VtuReader::read_geometry(const Piece& p, std::size_t index, TetMesh& mesh) 
                            std::to_string(c) + " after " + std::to_string(prev));
     prev = o;
   }
-  // Each connectivity value takes at least one byte (or character).
-  if (static_cast<std::uint64_t>(prev) > bytes_.size())
+  // Each connectivity value takes at least one byte (or character), or a
+  // thousandth of one when compressed (zlib inflates at most about 1032:1);
+  // the decoder then checks the exact size.
+  const std::uint64_t room = (enc_.zlib ? 1032 : 1) * static_cast<std::uint64_t>(bytes_.size());
+  if (static_cast<std::uint64_t>(prev) > room)
     fail(*p.offsets, "the last offset " + std::to_string(prev) + " exceeds what the " + std::to_string(bytes_.size()) +
                          "-byte file can hold");
   const VtuValues conn = decode(*p.connectivity, prev, index, "connectivity");

@@ -179,7 +179,7 @@ vsdm::Point3 by_affine(const vsdm::LabelImage& nibabel, const std::array<double,
 
 }  // namespace
 
-TEST_CASE("vsdm mesh-image: NIfTI in world millimetres, as the affine says; mirrors reoriented", "[cli][mesh-image]") {
+TEST_CASE("vsdm mesh-image: NIfTI in world millimetres as the affine says, mirrors reoriented", "[cli][mesh-image]") {
   TempDir dir;
   for (const char* name : {"ball_oblique.nii.gz", "ball_flipped.nii.gz"}) {
     INFO(name);

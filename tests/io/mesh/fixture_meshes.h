@@ -5,6 +5,7 @@
 // floats, so exact binary64; tets as 0-based indices and a label).
 
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -54,6 +55,14 @@ inline TetMesh expected_fixture_mesh(const std::string& name) {
   }
   REQUIRE(in.good());
   return m;
+}
+
+/// got and want hold the same points bit for bit, the same tets and labels.
+inline void require_same_mesh(const TetMesh& got, const TetMesh& want) {
+  REQUIRE(got.points.size() == want.points.size());
+  CHECK(std::memcmp(got.points.data(), want.points.data(), got.points.size() * sizeof(Point3)) == 0);
+  CHECK(got.tets == want.tets);
+  CHECK(got.labels == want.labels);
 }
 
 }  // namespace vsdm::test

@@ -23,15 +23,9 @@ using vsdm::ParseError;
 using vsdm::read_gmsh;
 using vsdm::TetMesh;
 using vsdm::test::has_note;
+using vsdm::test::require_same_mesh;
 
 namespace {
-
-void require_same_mesh(const TetMesh& got, const TetMesh& want) {
-  REQUIRE(got.points.size() == want.points.size());
-  CHECK(std::memcmp(got.points.data(), want.points.data(), got.points.size() * sizeof(vsdm::Point3)) == 0);
-  CHECK(got.tets == want.tets);
-  CHECK(got.labels == want.labels);
-}
 
 std::string gmsh_error(const std::string& bytes) {
   try {

@@ -26,17 +26,10 @@ using vsdm::ParseError;
 using vsdm::read_vtu;
 using vsdm::TetMesh;
 using vsdm::test::has_note;
+using vsdm::test::require_same_mesh;
 using vsdm::test::replace;
 
 namespace {
-
-void require_same_mesh(const TetMesh& got, const TetMesh& want) {
-  REQUIRE(got.points.size() == want.points.size());
-  // Bit for bit: the files hold binary64 (or float32, widened exactly).
-  CHECK(std::memcmp(got.points.data(), want.points.data(), got.points.size() * sizeof(vsdm::Point3)) == 0);
-  CHECK(got.tets == want.tets);
-  CHECK(got.labels == want.labels);
-}
 
 ParseError vtu_error(const std::string& text) {
   try {
