@@ -227,13 +227,14 @@ void GmshBinaryReader::elements2() {
     check_count(static_cast<std::uint64_t>(count), 4 * (1 + static_cast<std::uint64_t>(ntags) + static_cast<std::uint64_t>(et.nodes)),
                 "element block of");
     for (std::int64_t e = 0; e < count; ++e) {
+      const std::size_t eat = pos_;
       i32();  // element tag
-      std::int32_t label = 0;
+      std::int64_t tags[2] = {0, 0};
       for (std::int64_t k = 0; k < ntags; ++k) {
-        const std::int32_t t = i32();
-        if (k == 0) label = t;  // the physical tag
+        const std::int32_t t = i32();  // physical, elementary, partitions...
+        if (k < 2) tags[k] = t;
       }
-      if (ntags == 0 && et.dim == 3) m_.count_untagged_tet();
+      const std::int32_t label = m_.label2(tags, ntags, et.dim, eat);
       for (int k = 0; k < et.nodes; ++k) {
         const std::size_t nat = pos_;
         nodes[k] = m_.node_index(i32(), nat);

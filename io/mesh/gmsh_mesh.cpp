@@ -191,6 +191,18 @@ std::int32_t GmshMesh::volume_label(std::int64_t entity_tag, std::size_t where) 
   return it->label;
 }
 
+std::int32_t GmshMesh::label2(const std::int64_t* tags, std::int64_t ntags, int dim, std::size_t where) {
+  const std::int64_t pick = ntags == 0 ? 0 : tags[0] != 0 || ntags == 1 ? tags[0] : tags[1];
+  if (pick < kInt32Min || pick > kInt32Max)
+    fail(where, std::string("expected ") + (ntags > 0 && tags[0] == 0 ? "elementary" : "physical") +
+                    " tag in the int32 range, found " + quoted(pick));
+  if (dim == 3) {
+    if (ntags == 0) ++untagged_tets_;
+    else if (tags[0] == 0 && ntags > 1 && tags[1] != 0) ++elementary_tets_;
+  }
+  return static_cast<std::int32_t>(pick);
+}
+
 const ElementType& GmshMesh::element_type(std::int64_t type, std::size_t where) const {
   const ElementType* et = find_element_type(type);
   if (et == nullptr) fail(where, "expected a known Gmsh element type, found element type " + quoted(type));
@@ -237,6 +249,9 @@ std::vector<std::string> GmshMesh::summary_notes(int major) const {
     notes.push_back("skipped " + std::to_string(skipped) + " lower-dimensional elements (" + parts + ")");
   }
   if (untagged_tets_ > 0) notes.push_back(std::to_string(untagged_tets_) + " tetrahedra have no tags: labelled 0");
+  if (elementary_tets_ > 0)
+    notes.push_back(std::to_string(elementary_tets_) +
+                    " tetrahedra have physical tag 0 (in no physical group): labelled by their elementary tag");
   if (major == 4 && !have_entities_ && !mesh_.tets.empty())
     notes.push_back("no $Entities section: tetrahedra are labelled by their volume entity tag");
   if (tet10_ > 0)

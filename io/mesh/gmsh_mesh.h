@@ -67,7 +67,11 @@ class GmshMesh {
   /// One element by the vertex indices of its nodes (et.nodes of them): tets
   /// keep their first 4 (the corners, type 11 too), the others are counted.
   void add_element(const ElementType& et, const std::int32_t* nodes, std::int32_t label);
-  void count_untagged_tet() { ++untagged_tets_; }
+  /// The label of a 2.x element from its tags: the physical tag (the
+  /// first); physical 0 (in no physical group) with an elementary tag (the
+  /// second): the elementary tag, as 4.1 labels a volume without physical
+  /// tag by its entity; no tags: 0. Both counted for the notes (tets only).
+  std::int32_t label2(const std::int64_t* tags, std::int64_t ntags, int dim, std::size_t where);
 
   /// The mesh, after the last section; refused when it has no tetrahedron.
   /// info gets format Gmsh, the version and the notes.
@@ -97,6 +101,7 @@ class GmshMesh {
   std::vector<VolumeEntity> volumes_;                            ///< sorted by tag at end_entities()
   std::int64_t skipped_[3] = {0, 0, 0};                          ///< lower-dimensional elements by dimension
   std::int64_t untagged_tets_ = 0;
+  std::int64_t elementary_tets_ = 0;  ///< 2.x tets labelled by their elementary tag
   std::int64_t tet10_ = 0;
   std::vector<std::pair<std::string, std::int64_t>> skipped_sections_;
   std::vector<std::string> notes_;                               ///< in order of discovery

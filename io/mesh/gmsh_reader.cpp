@@ -172,15 +172,13 @@ void GmshReader::read_elements2() {
     s_.next_int("element tag");
     const ElementType& et = m_.element_type(s_.next_int_on_line("element type"), s_.line());
     const std::int64_t ntags = count_on_line(s_, "number of tags");
-    std::int32_t label = 0;
+    std::int64_t tags[2] = {0, 0};
     for (std::int64_t k = 0; k < ntags; ++k) {
-      if (k == 0)
-        label = static_cast<std::int32_t>(int_in_on_line(s_, "physical tag", kInt32Min, kInt32Max));
-      else
-        s_.next_int_on_line("element tag");
+      const std::int64_t t =
+          k == 0 ? int_in_on_line(s_, "physical tag", kInt32Min, kInt32Max) : s_.next_int_on_line("element tag");
+      if (k < 2) tags[k] = t;
     }
-    if (ntags == 0 && et.dim == 3) m_.count_untagged_tet();
-    read_element_nodes(et, label);
+    read_element_nodes(et, m_.label2(tags, ntags, et.dim, s_.line()));
     end_of_line(s_, "the element's nodes");
   }
   s_.expect_word("$EndElements");

@@ -551,3 +551,19 @@ TEST_CASE("gmsh 2.2 writer: rejects an inconsistent mesh", "[gmsh]") {
         "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n"
         "$EndNodes\n$Elements\n1\n1 4 2 1 1 1 2 3 4\n$EndElements\n");
 }
+
+TEST_CASE("gmsh 2.x: physical tag 0 (no physical group) takes the elementary tag, as 4.1 does", "[gmsh]") {
+  // Gmsh writes physical 0 and the elementary entity when a volume is in no
+  // physical group (a mesh saved without physical groups).
+  vsdm::ReadInfo info;
+  const vsdm::TetMesh m = read_gmsh(replace(kSmall22, "1 4 2 1 1 1 2 3 4", "1 4 2 0 9 1 2 3 4"), "e.msh", &info);
+  CHECK(m.labels == std::vector<std::int32_t>{9});
+  CHECK(has_note(info, "1 tetrahedra have physical tag 0 (in no physical group): labelled by their elementary tag"));
+  // Physical 0 alone, or physical and elementary 0: label 0, no such note.
+  vsdm::ReadInfo alone;
+  CHECK(read_gmsh(replace(kSmall22, "1 4 2 1 1 1 2 3 4", "1 4 1 0 1 2 3 4"), "a.msh", &alone).labels ==
+        std::vector<std::int32_t>{0});
+  CHECK_FALSE(has_note(alone, "physical tag 0"));
+  require_gmsh_error(replace(kSmall22, "1 4 2 1 1 1 2 3 4", "1 4 2 0 3000000000 1 2 3 4"), 13,
+                     "expected elementary tag in the int32 range, found '3000000000'");
+}
