@@ -232,9 +232,12 @@ std::string affine_text(const Affine3& a) {
 void input_json(JsonWriter& j, const Input& in, const std::string& error) {
   j.key("input").begin_object();
   j.key("path").value(in.path);
-  const std::size_t bytes = in.info.files.empty() ? 0 : in.info.files.front().bytes;
-  j.key("bytes").value(static_cast<std::uint64_t>(bytes));
-  j.key("sha256").value(in.info.files.empty() ? std::string() : in.info.files.front().sha256);
+  // The file named (of a pair, the header is read first).
+  const ImageInfo::File* named = nullptr;
+  for (const ImageInfo::File& f : in.info.files)
+    if (f.path == in.path) named = &f;
+  j.key("bytes").value(static_cast<std::uint64_t>(named ? named->bytes : 0));
+  j.key("sha256").value(named ? named->sha256 : std::string());
   j.key("files").begin_array();
   for (const ImageInfo::File& f : in.info.files) {
     j.begin_object();
@@ -355,7 +358,9 @@ int run_mesh_image(const Args& args) {
   }
   const double read_ms = ms_since(t0);
   input_json(j, in, "");
-  const std::string sha = in.info.files.front().sha256;
+  std::string sha;
+  for (const ImageInfo::File& f : in.info.files)
+    if (f.path == image_path) sha = f.sha256;
   text += "  image      " + std::to_string(in.image.nx) + " x " + std::to_string(in.image.ny) + " x " +
           std::to_string(in.image.nz) + " voxels of " + fmt("%g", in.image.spacing[0]) + " x " +
           fmt("%g", in.image.spacing[1]) + " x " + fmt("%g", in.image.spacing[2]) + " mm, " + in.info.format + " " +

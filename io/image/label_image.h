@@ -51,6 +51,9 @@ struct LabelImage {
   std::array<double, 3> origin{0.0, 0.0, 0.0};   ///< TX, TY, TZ (mm): voxel (0,0,0) in the grid frame
   std::vector<std::int32_t> labels;              ///< nx*ny*nz labels, x fastest
   /// Voxel index -> world mm, as the file says; the grid frame for INR.
+  /// Set spacing and origin with make_label_image or set_world_affine:
+  /// changing them alone leaves an affine that no longer is the grid, and
+  /// the mesh would be carried by it.
   Affine3 affine{{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}}};
 
   std::size_t size() const { return static_cast<std::size_t>(nx * ny * nz); }

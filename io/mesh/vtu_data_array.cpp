@@ -91,6 +91,13 @@ class ArrayDecoder {
   [[noreturn]] void fail(const std::string& message) const {
     throw ParseError(source_, a_.line, what_ + ": " + message);
   }
+  /// What a header says does not fit: for appended data, usually an offset
+  /// that does not point at the array's header.
+  [[noreturn]] void fail_header(const std::string& message) const {
+    fail(message + (a_.format == VtuArrayRef::Format::Appended
+                        ? " (is the offset " + std::to_string(a_.offset) + " right?)"
+                        : std::string()));
+  }
   std::string expected_bytes_text() const {
     return std::to_string(static_cast<std::uint64_t>(count_) * word_) + " bytes (" + std::to_string(count_) +
            " values of " + to_string(a_.type) + ")";
@@ -171,8 +178,8 @@ std::string ArrayDecoder::uncompressed() {
       pos_ += head_chars;  // separate streams
     } else {
       if (count_ >= 0 && nbytes != static_cast<std::uint64_t>(count_) * word_)
-        fail("its header announces " + std::to_string(nbytes) + " bytes, expected " + expected_bytes_text());
-      if (nbytes > left()) fail("its header announces " + std::to_string(nbytes) + " bytes, more than the data holds");
+        fail_header("its header announces " + std::to_string(nbytes) + " bytes, expected " + expected_bytes_text());
+      if (nbytes > left()) fail_header("its header announces " + std::to_string(nbytes) + " bytes, more than the data holds");
       const std::string all = take(hs + nbytes, "data");
       return all.substr(hs);
     }
@@ -180,8 +187,8 @@ std::string ArrayDecoder::uncompressed() {
     nbytes = header_word(take(hs, "header"), 0);
   }
   if (count_ >= 0 && nbytes != static_cast<std::uint64_t>(count_) * word_)
-    fail("its header announces " + std::to_string(nbytes) + " bytes, expected " + expected_bytes_text());
-  if (nbytes > left()) fail("its header announces " + std::to_string(nbytes) + " bytes, more than the data holds (" +
+    fail_header("its header announces " + std::to_string(nbytes) + " bytes, expected " + expected_bytes_text());
+  if (nbytes > left()) fail_header("its header announces " + std::to_string(nbytes) + " bytes, more than the data holds (" +
                             std::to_string(left()) + (base64_ ? " base64 characters left)" : " bytes left)"));
   return take(nbytes, "data");
 }
@@ -194,32 +201,32 @@ std::string ArrayDecoder::compressed() {
   // Each block needs a header word and at least one compressed byte.
   const std::uint64_t room = base64_ ? left() / 4 * 3 : left();
   if (nblocks > room / (hs + 1))
-    fail("its compression header announces " + std::to_string(nblocks) + " blocks, more than the " +
+    fail_header("its compression header announces " + std::to_string(nblocks) + " blocks, more than the " +
          std::to_string(room) + " bytes left can hold");
   const std::string h = take((3 + nblocks) * hs, "compression header");
   const std::uint64_t block_size = header_word(h, 1);
   const std::uint64_t last = header_word(h, 2);
-  if (nblocks > 0 && block_size == 0) fail("its compression header announces blocks of 0 bytes");
-  if (last > block_size) fail("its compression header announces a last block of " + std::to_string(last) +
+  if (nblocks > 0 && block_size == 0) fail_header("its compression header announces blocks of 0 bytes");
+  if (last > block_size) fail_header("its compression header announces a last block of " + std::to_string(last) +
                               " bytes, larger than the block size " + std::to_string(block_size));
   std::uint64_t csum = 0;
   for (std::uint64_t k = 0; k < nblocks; ++k) {
     csum += header_word(h, static_cast<std::size_t>(3 + k));
     if (csum > room)
-      fail("its compression header announces blocks of more compressed bytes than the " + std::to_string(room) +
+      fail_header("its compression header announces blocks of more compressed bytes than the " + std::to_string(room) +
            " bytes left");
   }
   std::uint64_t total = 0;
   if (nblocks > 0) {
     if (block_size > std::numeric_limits<std::uint64_t>::max() / nblocks)
-      fail("its compression header announces more bytes than can exist");
+      fail_header("its compression header announces more bytes than can exist");
     total = (nblocks - 1) * block_size + (last != 0 ? last : block_size);
   }
   if (count_ >= 0 && total != static_cast<std::uint64_t>(count_) * word_)
-    fail("its compression header announces " + std::to_string(total) + " bytes, expected " + expected_bytes_text());
+    fail_header("its compression header announces " + std::to_string(total) + " bytes, expected " + expected_bytes_text());
   // zlib cannot inflate more than about 1032 bytes per compressed byte.
   if (total > 1032 * csum + 64 * nblocks)
-    fail("its compression header announces " + std::to_string(total) + " bytes from " + std::to_string(csum) +
+    fail_header("its compression header announces " + std::to_string(total) + " bytes from " + std::to_string(csum) +
          " compressed bytes, more than zlib can inflate");
   const std::string blocks = take(csum, "compressed blocks");
   std::string out;
