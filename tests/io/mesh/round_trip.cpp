@@ -60,7 +60,7 @@ void require_same(const vsdm::TetMesh& a, const vsdm::TetMesh& b) {
 TEST_CASE("each format round-trips through a file", "[round_trip]") {
   TempDir d;
   const vsdm::TetMesh m = adversarial_mesh();
-  for (const char* ext : {".mesh", ".vtk", ".msh", ".node", ".ele"}) {
+  for (const char* ext : {".mesh", ".vtk", ".vtu", ".msh", ".node", ".ele"}) {
     INFO(ext);
     const std::string p = d.path + "/m" + ext;
     vsdm::write_mesh(p, m);
@@ -75,7 +75,7 @@ TEST_CASE("a chain through every format returns the same mesh", "[round_trip]") 
   TempDir d;
   const vsdm::TetMesh m = adversarial_mesh();
   vsdm::TetMesh cur = m;
-  for (const char* ext : {".vtk", ".msh", ".node", ".mesh", ".vtk", ".mesh"}) {
+  for (const char* ext : {".vtk", ".vtu", ".msh", ".node", ".mesh", ".vtu", ".vtk", ".mesh"}) {
     const std::string p = d.path + "/chain" + ext;
     vsdm::write_mesh(p, cur);
     cur = vsdm::read_mesh(p);
