@@ -226,6 +226,9 @@ TEST_CASE("untangle certifies its output, fixed vertices stay bit-identical", "[
   const Run r = run("untangle " + (d / "t.mesh") + " " + (d / "u.vtk") + " --report " + (d / "u.json"));
   CHECK(r.status == 0);
   CHECK(r.output.find("CERTIFIED: all 3072 tets") != std::string::npos);
+  // stderr is a pipe here, not a terminal: progress is plain lines.
+  CHECK(r.output.find("  round 1: ") != std::string::npos);
+  CHECK(r.output.find('\r') == std::string::npos);
   // An independent look at the file: the rational oracle and the boundary.
   const vsdm::TetMesh in = vsdm::read_mesh(d / "t.mesh"), out = vsdm::read_mesh(d / "u.vtk");
   REQUIRE(out.tets == in.tets);

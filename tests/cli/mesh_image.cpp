@@ -197,6 +197,7 @@ TEST_CASE("vsdm mesh-image: NIfTI in world millimetres as the affine says, mirro
     const Run g = run("mesh-image " + dir / "grid.inr " + dir / "grid.mesh --inner 2 --chords none --quiet");
     REQUIRE(w.status == 0);
     REQUIRE(g.status == 0);
+    CHECK(w.output.find('\r') == std::string::npos);  // plain progress lines: not a terminal
     const bool mirror = std::string(name) == "ball_flipped.nii.gz";
     CHECK(contains(w.output, mirror ? "  affine     qform (code 1, scanner, qfac -1): voxel -> world mm [["
                                     : "  affine     sform (code 2, aligned): voxel -> world mm [["));
