@@ -104,11 +104,16 @@ class ArrayDecoder {
   }
 
   VtuValues ascii();
-  std::string binary();
-  std::string uncompressed();
-  std::string compressed();
+  // The values' bytes: a view of the file (raw data) or of owned_.
+  std::string_view binary();
+  std::string_view uncompressed();
+  std::string_view compressed();
   /// n bytes from the current position of the stream, which advances.
   std::string take(std::uint64_t n, const char* what);
+  /// The same without a copy of raw data: a view of the file, or of owned_.
+  std::string_view take_view(std::uint64_t n, const char* what);
+  /// Raw data: n bytes must be left, else a truncation error.
+  void need(std::uint64_t n, const char* what) const;
   /// The next n bytes without consuming them.
   std::string peek(std::uint64_t n, const char* what);
   std::string peek_base64(std::uint64_t n);
@@ -117,7 +122,7 @@ class ArrayDecoder {
                      e_.big_endian);
   }
   std::uint64_t left() const { return stream_.size() - pos_; }
-  VtuValues values(const std::string& bytes) const;
+  VtuValues values(std::string_view bytes) const;
 
   const VtuArrayRef& a_;
   const VtuEncoding& e_;
@@ -128,6 +133,7 @@ class ArrayDecoder {
 
   bool base64_ = false;
   std::string inline_text_;   // inline base64 without whitespace
+  std::string owned_;         // decoded or inflated bytes
   std::string_view stream_;   // raw bytes or base64 characters
   std::uint64_t pos_ = 0;     // in stream_
   std::uint64_t base_ = 0;    // offset of stream_ in the appended section
@@ -150,24 +156,37 @@ std::string ArrayDecoder::peek_base64(std::uint64_t n) {
   return bytes->substr(0, static_cast<std::size_t>(n));
 }
 
-std::string ArrayDecoder::peek(std::uint64_t n, const char* what) {
-  if (base64_) return peek_base64(n);
+void ArrayDecoder::need(std::uint64_t n, const char* what) const {
   if (n > left())
     fail(std::string("expected ") + std::to_string(n) + " bytes of " + what + ", found " + std::to_string(left()) +
          (a_.format == VtuArrayRef::Format::Appended ? " before the end of the appended data (truncated?)"
                                                       : " (truncated?)"));
+}
+
+std::string ArrayDecoder::peek(std::uint64_t n, const char* what) {
+  if (base64_) return peek_base64(n);
+  need(n, what);
   return std::string(stream_.substr(static_cast<std::size_t>(pos_), static_cast<std::size_t>(n)));
 }
 
-std::string ArrayDecoder::take(std::uint64_t n, const char* what) {
-  std::string b = peek(n, what);
+std::string ArrayDecoder::take(std::uint64_t n, const char* what) { return std::string(take_view(n, what)); }
+
+std::string_view ArrayDecoder::take_view(std::uint64_t n, const char* what) {
+  std::string_view b;
+  if (base64_) {
+    owned_ = peek_base64(n);
+    b = owned_;
+  } else {
+    need(n, what);
+    b = stream_.substr(static_cast<std::size_t>(pos_), static_cast<std::size_t>(n));
+  }
   pos_ += base64_ ? base64_chars(n) : n;
   return b;
 }
 
 // Uncompressed: [number of bytes] then the bytes, one base64 stream; a
 // header encoded on its own ends in padding within its first quantum group.
-std::string ArrayDecoder::uncompressed() {
+std::string_view ArrayDecoder::uncompressed() {
   const std::size_t hs = e_.header_bytes;
   std::uint64_t nbytes = 0;
   if (base64_) {
@@ -180,8 +199,7 @@ std::string ArrayDecoder::uncompressed() {
       if (count_ >= 0 && nbytes != static_cast<std::uint64_t>(count_) * word_)
         fail_header("its header announces " + std::to_string(nbytes) + " bytes, expected " + expected_bytes_text());
       if (nbytes > left()) fail_header("its header announces " + std::to_string(nbytes) + " bytes, more than the data holds");
-      const std::string all = take(hs + nbytes, "data");
-      return all.substr(hs);
+      return take_view(hs + nbytes, "data").substr(hs);
     }
   } else {
     nbytes = header_word(take(hs, "header"), 0);
@@ -190,12 +208,12 @@ std::string ArrayDecoder::uncompressed() {
     fail_header("its header announces " + std::to_string(nbytes) + " bytes, expected " + expected_bytes_text());
   if (nbytes > left()) fail_header("its header announces " + std::to_string(nbytes) + " bytes, more than the data holds (" +
                             std::to_string(left()) + (base64_ ? " base64 characters left)" : " bytes left)"));
-  return take(nbytes, "data");
+  return take_view(nbytes, "data");
 }
 
 // zlib: [blocks, block size, last partial size, compressed sizes...], then
 // the blocks (two base64 streams when encoded).
-std::string ArrayDecoder::compressed() {
+std::string_view ArrayDecoder::compressed() {
   const std::size_t hs = e_.header_bytes;
   const std::uint64_t nblocks = header_word(peek(hs, "compression header"), 0);
   // Each block needs a header word and at least one compressed byte.
@@ -228,8 +246,9 @@ std::string ArrayDecoder::compressed() {
   if (total > 1032 * csum + 64 * nblocks)
     fail_header("its compression header announces " + std::to_string(total) + " bytes from " + std::to_string(csum) +
          " compressed bytes, more than zlib can inflate");
-  const std::string blocks = take(csum, "compressed blocks");
-  std::string out;
+  const std::string blocks(take_view(csum, "compressed blocks"));
+  std::string& out = owned_;
+  out.clear();
   out.reserve(static_cast<std::size_t>(total));
   std::uint64_t at = 0;
   for (std::uint64_t k = 0; k < nblocks; ++k) {
@@ -247,7 +266,7 @@ std::string ArrayDecoder::compressed() {
   return out;
 }
 
-std::string ArrayDecoder::binary() {
+std::string_view ArrayDecoder::binary() {
   if (a_.format == VtuArrayRef::Format::Binary) {
     base64_ = true;
     inline_text_.reserve(a_.text.size());
@@ -263,14 +282,14 @@ std::string ArrayDecoder::binary() {
     stream_ = e_.appended.substr(static_cast<std::size_t>(a_.offset));
     base_ = a_.offset;
   }
-  std::string bytes = e_.zlib ? compressed() : uncompressed();
+  const std::string_view bytes = e_.zlib ? compressed() : uncompressed();
   if (count_ < 0 && bytes.size() % word_ != 0)
     fail("its data hold " + std::to_string(bytes.size()) + " bytes, not a whole number of " + to_string(a_.type) +
          " values");
   return bytes;
 }
 
-VtuValues ArrayDecoder::values(const std::string& bytes) const {
+VtuValues ArrayDecoder::values(std::string_view bytes) const {
   VtuValues v;
   v.integer = vtu_type_is_integer(a_.type);
   const std::size_t n = bytes.size() / word_;
