@@ -11,6 +11,7 @@
 #include "cli/report.h"
 #include "io/common/file_util.h"
 #include "io/json/json_writer.h"
+#include "io/image/image_io.h"
 #include "io/image/label_image.h"
 #include "io/mesh/mesh_io.h"
 #include "io/organ/organ_model.h"
@@ -113,29 +114,27 @@ ModelOutcome finish_model(const TetMesh& mesh, const std::string& path,
   progress("validating the file written");
   t0 = std::chrono::steady_clock::now();
   const MeshFormat format = format_from_path(path);
-  const bool readable = format != MeshFormat::Vtu;
   TetMesh back;
-  std::string sha, read_note;
+  std::string sha;
   std::size_t bytes = 0;
   try {
     const std::string data = read_file(path);
     bytes = data.size();
     sha = sha256_hex(data);
-    if (readable) back = read_mesh(path);
+    back = read_mesh(path);
   } catch (const ParseError& e) {
     out.exit_code = kInternal;
     out.verdict = std::string("NOT CERTIFIED: the file written cannot be read back: ") + e.what();
     j.key("output").null();
     return out;
   }
-  if (readable && !same_mesh(back, mesh)) {
+  if (!same_mesh(back, mesh)) {
     out.exit_code = kInternal;
     out.verdict = "NOT CERTIFIED: " + path + " does not read back as written (a bug: please report it)";
     j.key("output").null();
     return out;
   }
-  const TetMesh& file_mesh = readable ? back : mesh;
-  read_note = readable ? "read back bit for bit" : ".vtu is write-only here: the mesh in memory was certified";
+  const TetMesh& file_mesh = back;
   ValidationOptions vo;
   vo.structures = structures;
   vo.max_ids = max_ids;
@@ -150,7 +149,7 @@ ModelOutcome finish_model(const TetMesh& mesh, const std::string& path,
   j.key("format").value(to_string(format));
   j.key("bytes").value(static_cast<std::uint64_t>(bytes));
   j.key("sha256").value(sha);
-  j.key("read_back").value(readable);
+  j.key("read_back").value(true);
   j.end_object();
   j.key("validation");
   write_validation_json(j, val);
@@ -160,7 +159,7 @@ ModelOutcome finish_model(const TetMesh& mesh, const std::string& path,
   write_census_json(j, census, max_ids);
 
   out.text = "  output     " + path + ": " + to_string(format) + ", " + std::to_string(bytes) + " bytes, sha256 " +
-             sha.substr(0, 16) + "... (" + read_note + ")\n";
+             sha.substr(0, 16) + "... (read back bit for bit)\n";
   out.text += validation_text(val);
   out.text += census_text(census, max_ids);
   if (!val.valid()) {
@@ -216,24 +215,46 @@ std::string label_list(const std::vector<std::int32_t>& labels) {
 
 struct Input {
   std::string path;
-  std::size_t bytes = 0;
-  std::string sha;
-  InrInfo info;
+  ImageInfo info;
   LabelImage image;
 };
+
+std::string affine_text(const Affine3& a) {
+  std::string t;
+  for (std::size_t r = 0; r < 3; ++r) {
+    t += r ? ", [" : "[[";
+    for (std::size_t c = 0; c < 4; ++c) t += (c ? ", " : "") + fmt("%.6g", a[r][c]);
+    t += "]";
+  }
+  return t + "]";
+}
 
 void input_json(JsonWriter& j, const Input& in, const std::string& error) {
   j.key("input").begin_object();
   j.key("path").value(in.path);
-  j.key("bytes").value(static_cast<std::uint64_t>(in.bytes));
-  j.key("sha256").value(in.sha);
+  // The file named (of a pair, the header is read first).
+  const ImageInfo::File* named = nullptr;
+  for (const ImageInfo::File& f : in.info.files)
+    if (f.path == in.path) named = &f;
+  j.key("bytes").value(static_cast<std::uint64_t>(named ? named->bytes : 0));
+  j.key("sha256").value(named ? named->sha256 : std::string());
+  j.key("files").begin_array();
+  for (const ImageInfo::File& f : in.info.files) {
+    j.begin_object();
+    j.key("path").value(f.path);
+    j.key("bytes").value(static_cast<std::uint64_t>(f.bytes));
+    j.key("sha256").value(f.sha256);
+    j.end_object();
+  }
+  j.end_array();
   if (!error.empty()) {
     j.key("error").value(error);
   } else {
-    j.key("format").value("INR");
+    j.key("format").value(in.info.format);
     j.key("gzip").value(in.info.gzip);
     j.key("type").value(in.info.type);
     j.key("bits").value(in.info.bits);
+    j.key("big_endian").value(in.info.big_endian);
     j.key("dims").begin_array().value(in.image.nx).value(in.image.ny).value(in.image.nz).end_array();
     j.key("spacing").begin_array();
     for (double s : in.image.spacing) j.value(s);
@@ -241,6 +262,16 @@ void input_json(JsonWriter& j, const Input& in, const std::string& error) {
     j.key("origin").begin_array();
     for (double s : in.image.origin) j.value(s);
     j.end_array();
+    // Voxel index -> world mm, as a 4 x 4 matrix (rows).
+    j.key("affine").begin_array();
+    for (const auto& row : in.image.affine) {
+      j.begin_array();
+      for (double x : row) j.value(x);
+      j.end_array();
+    }
+    j.begin_array().value(0.0).value(0.0).value(0.0).value(1.0).end_array();
+    j.end_array();
+    j.key("affine_source").value(in.info.affine_source);
     j.key("notes").begin_array();
     for (const std::string& n : in.info.notes) j.value(n);
     j.end_array();
@@ -272,11 +303,9 @@ int stop(JsonWriter& j, const std::optional<std::string>& report, int code, cons
 }  // namespace
 
 int run_mesh_image(const Args& args) {
-  const Options o(args,
-                  {"organ", "inner", "size", "inner-size", "facet-distance", "bulk-label", "seed", "report", "closing",
-                   "max-closing", "max-vertices", "max-ids", "chords"},
-                  {"no-repair", "detach-inner", "quiet"});
-  if (o.positional().size() != 2) throw UsageError{"mesh-image takes an image (.inr, .inr.gz) and an output mesh"};
+  const Options o(args, command_spec("mesh-image"));
+  if (o.positional().size() != 2)
+    throw UsageError{"mesh-image takes an image (.inr, .nii, .hdr/.img, .mgh, .mgz; .gz too) and an output mesh"};
   const std::string& image_path = o.positional()[0];
   const std::string& out_path = o.positional()[1];
   OrganModelOptions mo;
@@ -319,15 +348,9 @@ int run_mesh_image(const Args& args) {
   auto t0 = std::chrono::steady_clock::now();
   Input in;
   in.path = image_path;
+  in.info.want_sha256 = true;
   try {
-    std::string data = read_file(image_path);
-    in.bytes = data.size();
-    in.sha = sha256_hex(data);
-    const bool gz = data.size() >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
-                    static_cast<unsigned char>(data[1]) == 0x8b;
-    if (gz) data = gunzip(data, image_path);
-    in.image = parse_inr(data, image_path, &in.info);
-    in.info.gzip = gz;
+    in.image = read_image(image_path, &in.info);
   } catch (const ParseError& e) {
     input_json(j, in, e.what());
     return stop(j, report, kUnreadable, std::string("NOT WRITTEN: the image cannot be read: ") + e.what(), text,
@@ -335,11 +358,18 @@ int run_mesh_image(const Args& args) {
   }
   const double read_ms = ms_since(t0);
   input_json(j, in, "");
+  std::string sha;
+  for (const ImageInfo::File& f : in.info.files)
+    if (f.path == image_path) sha = f.sha256;
   text += "  image      " + std::to_string(in.image.nx) + " x " + std::to_string(in.image.ny) + " x " +
           std::to_string(in.image.nz) + " voxels of " + fmt("%g", in.image.spacing[0]) + " x " +
-          fmt("%g", in.image.spacing[1]) + " x " + fmt("%g", in.image.spacing[2]) + " mm, " + in.info.type + " " +
-          std::to_string(in.info.bits) + " bits" + (in.info.gzip ? ", gzip" : "") + ", sha256 " +
-          in.sha.substr(0, 16) + "...\n";
+          fmt("%g", in.image.spacing[1]) + " x " + fmt("%g", in.image.spacing[2]) + " mm, " + in.info.format + " " +
+          in.info.type + (in.info.format == "INR" ? " " + std::to_string(in.info.bits) + " bits" : std::string()) +
+          (in.info.gzip ? ", gzip" : "") + ", sha256 " + sha.substr(0, 16) + "...\n";
+  if (!world_is_grid(in.image))
+    text += "  affine     " + in.info.affine_source + ": voxel -> world mm " + affine_text(in.image.affine) + "\n";
+  else if (in.info.format != "INR")
+    text += "  affine     " + in.info.affine_source + ": the grid frame is the world\n";
   for (const std::string& n : in.info.notes) text += "  note       " + n + "\n";
   progress("read " + std::to_string(in.image.nx) + " x " + std::to_string(in.image.ny) + " x " +
            std::to_string(in.image.nz) + " voxels");
@@ -407,6 +437,11 @@ int run_mesh_image(const Args& args) {
           (model.manifold ? ", manifold" : ", not manifold (surfaces meet)") + ", seed " + std::to_string(mo.seed) +
           "; seeded from " + std::to_string(st.seed_components) + " image components (" +
           std::to_string(st.initial_points) + " initial points)\n";
+  if (model.world.applied)
+    text += "  world      meshed in the grid frame, then carried into world mm by the affine (determinant " +
+            fmt("%.6g", model.world.determinant) +
+            (model.world.reoriented ? " < 0, a mirror: vertices 2 and 3 of every tet swapped to keep it positive)\n"
+                                    : ")\n");
 
   j.key("repairs").begin_object();
   j.key("organ_before");
@@ -464,6 +499,11 @@ int run_mesh_image(const Args& args) {
   j.key("tets").value(static_cast<std::uint64_t>(model.mesh.tets.size()));
   j.key("vertices").value(static_cast<std::uint64_t>(model.mesh.points.size()));
   j.key("reordered_tets").value(static_cast<std::uint64_t>(st.reordered));
+  j.key("world").begin_object();
+  j.key("affine_applied").value(model.world.applied);
+  j.key("determinant").value(model.world.determinant);
+  j.key("reoriented").value(model.world.reoriented);
+  j.end_object();
   j.end_object();
 
   progress("meshed: " + std::to_string(model.mesh.points.size()) + " vertices, " +

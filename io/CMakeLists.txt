@@ -6,14 +6,22 @@ add_library(vsdm_io
   common/file_util.cpp
   common/base64.cpp
   common/sha256.cpp
+  common/zlib_stream.cpp
+  common/xml_tree.cpp
   # mesh/: labelled tet meshes
   mesh/mesh_io.cpp
   mesh/medit_reader.cpp
   mesh/medit_writer.cpp
+  mesh/vtk_cell_types.cpp
+  mesh/label_arrays.cpp
   mesh/vtk_legacy_reader.cpp
   mesh/vtk_legacy_writer.cpp
+  mesh/vtu_data_array.cpp
+  mesh/vtu_reader.cpp
   mesh/vtu_writer.cpp
+  mesh/gmsh_mesh.cpp
   mesh/gmsh_reader.cpp
+  mesh/gmsh_binary_reader.cpp
   mesh/gmsh_writer.cpp
   mesh/tetgen_reader.cpp
   mesh/tetgen_writer.cpp
@@ -22,8 +30,12 @@ add_library(vsdm_io
   # json/: reports and target descriptions
   json/json_writer.cpp
   json/json_reader.cpp
-  # image/: label images (INR, .inr.gz)
+  # image/: label images (INR, NIfTI-1/2, Analyze 7.5, MGH; gzip)
   image/label_image.cpp
+  image/voxel_data.cpp
+  image/nifti_image.cpp
+  image/mgh_image.cpp
+  image/image_io.cpp
   # organ/, the part without CGAL: segmentation repairs (vsdm_organ has the rest)
   organ/voxel_repair.cpp     # digital topology and the mask repairs
   organ/organ_image.cpp      # the organ and structures: labels, repairs, crop
@@ -31,7 +43,8 @@ add_library(vsdm_io
 target_include_directories(vsdm_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_io PUBLIC vsdm_kernel)
 find_package(ZLIB REQUIRED)
-target_link_libraries(vsdm_io PRIVATE ZLIB::ZLIB)
+find_package(EXPAT REQUIRED)  # Debian libexpat1-dev: the XML of .vtu files
+target_link_libraries(vsdm_io PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
 
 # vsdm_organ (io/organ/): organ models from segmentation images and the
 # built-in phantom: CGAL Mesh_3 and the model assembly (the repairs, which

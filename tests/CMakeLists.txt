@@ -42,16 +42,22 @@ add_executable(test_io
   io/common/text_scanner.cpp
   io/common/file_util.cpp
   io/common/sha256.cpp
+  io/common/zlib_stream.cpp
   io/mesh/medit.cpp
   io/mesh/vtk_legacy.cpp
   io/mesh/vtu_writer.cpp
+  io/mesh/vtu_reader.cpp
   io/mesh/gmsh.cpp
+  io/mesh/gmsh_binary.cpp
   io/mesh/tetgen.cpp
   io/mesh/round_trip.cpp
   io/surface/surface_io.cpp
   io/json/json_writer.cpp
   io/json/json_reader.cpp
   io/image/label_image.cpp
+  io/image/nifti_image.cpp
+  io/image/mgh_image.cpp
+  io/image/image_io.cpp
 )
 target_link_libraries(test_io PRIVATE vsdm_test_main vsdm_io)
 catch_discover_tests(test_io EXTRA_ARGS --warn NoTests)
@@ -89,11 +95,14 @@ catch_discover_tests(test_mapping EXTRA_ARGS --warn NoTests)
 # messages, determinism across processes, the bad-input catalogue.
 add_executable(test_cli
   cli/commands.cpp
+  cli/command_specs.cpp
   cli/map.cpp
   cli/mesh_image.cpp
 )
 target_link_libraries(test_cli PRIVATE vsdm_test_main vsdm_io ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_compile_definitions(test_cli PRIVATE VSDM_EXE="$<TARGET_FILE:vsdm>")
+# The table the parser and --help read, compiled into the test as it is into vsdm.
+target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli/command_specs.cpp)
 add_dependencies(test_cli vsdm)
 catch_discover_tests(test_cli EXTRA_ARGS --warn NoTests)
 

@@ -383,9 +383,13 @@ TEST_CASE("gmsh: node references and tags", "[gmsh]") {
 }
 
 TEST_CASE("gmsh: header, versions and sections", "[gmsh]") {
-  require_gmsh_error(replace(kSmall22, "2.2 0 8", "2.2 1 8"), 2,
-                     "expected file type 0 (ASCII; binary .msh files are not supported), found '1'");
-  require_gmsh_error(replace(kMixed41, "4.1 0 8", "4.1 1 8"), 2, "binary");
+  // File type 1 is binary (tests/io/mesh/gmsh_binary.cpp): an ASCII body
+  // fails its byte-order check.
+  require_gmsh_error(replace(kSmall22, "2.2 0 8", "2.2 1 8"), 0,
+                     "at byte 20: expected the binary integer 1 (the byte-order check of a binary .msh file)");
+  require_gmsh_error(replace(kMixed41, "4.1 0 8", "4.1 1 8"), 0, "the byte-order check");
+  require_gmsh_error(replace(kSmall22, "2.2 0 8", "2.2 2 8"), 2,
+                     "expected file type (0 ASCII, 1 binary) in [0, 1], found '2'");
   for (const char* v : {"3.0", "4.0", "4", "1.0", "4.2", "x"})
     require_gmsh_error(replace(kSmall22, "2.2 0 8", std::string(v) + " 0 8"), 2,
                        "expected format version 2.0, 2.1, 2.2 or 4.1, found '" + std::string(v) +
@@ -546,4 +550,20 @@ TEST_CASE("gmsh 2.2 writer: rejects an inconsistent mesh", "[gmsh]") {
   CHECK(vsdm::write_gmsh22_string(m) ==
         "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n"
         "$EndNodes\n$Elements\n1\n1 4 2 1 1 1 2 3 4\n$EndElements\n");
+}
+
+TEST_CASE("gmsh 2.x: physical tag 0 (no physical group) takes the elementary tag, as 4.1 does", "[gmsh]") {
+  // Gmsh writes physical 0 and the elementary entity when a volume is in no
+  // physical group (a mesh saved without physical groups).
+  vsdm::ReadInfo info;
+  const vsdm::TetMesh m = read_gmsh(replace(kSmall22, "1 4 2 1 1 1 2 3 4", "1 4 2 0 9 1 2 3 4"), "e.msh", &info);
+  CHECK(m.labels == std::vector<std::int32_t>{9});
+  CHECK(has_note(info, "1 tetrahedra have physical tag 0 (in no physical group): labelled by their elementary tag"));
+  // Physical 0 alone, or physical and elementary 0: label 0, no such note.
+  vsdm::ReadInfo alone;
+  CHECK(read_gmsh(replace(kSmall22, "1 4 2 1 1 1 2 3 4", "1 4 1 0 1 2 3 4"), "a.msh", &alone).labels ==
+        std::vector<std::int32_t>{0});
+  CHECK_FALSE(has_note(alone, "physical tag 0"));
+  require_gmsh_error(replace(kSmall22, "1 4 2 1 1 1 2 3 4", "1 4 2 0 3000000000 1 2 3 4"), 13,
+                     "expected elementary tag in the int32 range, found '3000000000'");
 }
