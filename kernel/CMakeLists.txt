@@ -11,6 +11,8 @@ add_library(vsdm_kernel
   exact/orientation.cpp         # CGAL
   exact/census.cpp              # CGAL
   exact/surface_predicates.cpp  # CGAL
+  exact/inversion_margin.cpp    # GMP (rational fallback)
+  exact/float32_census.cpp
   # link/: star-shapedness and kernel regions (steps v3/v7)
   link/link_kernel.cpp
   link/exact_lp.cpp             # CGAL (QP solver, exact)
@@ -23,3 +25,7 @@ add_library(vsdm_kernel
 )
 target_include_directories(vsdm_kernel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_kernel PRIVATE CGAL::CGAL)
+# The inversion margin's rational fallback uses GMP's C++ interface.
+find_library(GMPXX_LIBRARY gmpxx REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+target_link_libraries(vsdm_kernel PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY})

@@ -27,6 +27,8 @@ add_executable(test_kernel
   kernel/generate/cube_mesh.cpp
   kernel/exact/orientation.cpp
   kernel/exact/census.cpp
+  kernel/exact/inversion_margin.cpp
+  kernel/exact/float32_census.cpp
   kernel/link/link_kernel.cpp
   kernel/link/exact_lp.cpp
   kernel/link/kernel_polytope.cpp
