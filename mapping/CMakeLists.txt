@@ -27,6 +27,9 @@ add_library(vsdm_mapping
   metrics/volume_distortion.cpp         # r_angle, r_vol
   metrics/surface_distance.cpp          # e_d, Eq. (11)
   metrics/surface_distortion.cpp        # mSDM r_angle, r_area, E_s
+  metrics/distribution.cpp              # issue 13: summaries of per-element figures
+  metrics/tet_quality.cpp               # issue 13: mean ratio, volume and area shares
+  metrics/map_quality.cpp               # issue 13: quality of a mesh and of a map
   # certificate/: what "certified" means for a surface map and a volume map
   certificate/surface_certificate.cpp
   certificate/map_certificate.cpp

@@ -80,6 +80,9 @@ add_executable(test_mapping
   mapping/volume/preserving_map.cpp
   mapping/metrics/volume_distortion.cpp
   mapping/metrics/surface_distance.cpp
+  mapping/metrics/distribution.cpp
+  mapping/metrics/tet_quality.cpp
+  mapping/metrics/map_quality.cpp
   mapping/certificate/surface_certificate.cpp
   mapping/certificate/map_certificate.cpp
   mapping/pipeline/vsdm_pipeline.cpp

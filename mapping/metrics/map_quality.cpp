@@ -1,0 +1,86 @@
+#include "mapping/metrics/map_quality.h"
+
+#include <cstdio>
+
+#include "kernel/exact/inversion_margin.h"
+#include "mapping/metrics/tet_quality.h"
+
+namespace vsdm {
+namespace {
+
+std::string g(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+DistributionOptions options(std::vector<double> edges, std::size_t worst) {
+  DistributionOptions o;
+  o.edges = std::move(edges);
+  o.worst = worst;
+  return o;
+}
+
+}  // namespace
+
+MeshQuality mesh_quality(const TetMesh& mesh, std::size_t worst) {
+  MeshQuality q;
+  q.mean_ratio = mean_ratios(mesh);
+  q.margin = inversion_margins(mesh);
+  q.mean_ratio_summary = summarize(q.mean_ratio, options(unit_interval_edges(), worst));
+  DistributionOptions mo = options(decade_edges(-16, 0), worst);
+  mo.thresholds = {kFloat32UnitRoundoff, 1e-6, 1e-4};
+  q.margin_summary = summarize(q.margin, mo);
+  q.below_float32_margin = q.margin_summary.count_below(kFloat32UnitRoundoff);
+  q.float32 = float32_census(mesh);
+  return q;
+}
+
+MapQuality map_quality(const TetMesh& model, const TetMesh& mapped, const std::vector<SurfaceInput>& surfaces,
+                       const QualityFloors& floors, std::size_t worst) {
+  MapQuality q;
+  q.floors = floors;
+  q.volume_share = volume_share_ratios(model, mapped);
+  q.mapped = mesh_quality(mapped, worst);
+  q.model_mean_ratio = summarize(mean_ratios(model), options(unit_interval_edges(), worst));
+  q.volume_share_summary = summarize(q.volume_share, options(decade_edges(-6, 2), worst));
+  q.area_share_ok = true;
+  for (const SurfaceInput& s : surfaces) {
+    SurfaceQuality sq;
+    sq.name = s.name;
+    const TriangleRatios r = triangle_ratios(model.points, mapped.points, s.triangles);
+    sq.area_share = r.area_share;
+    sq.angle = r.angle;
+    sq.area_share_summary = summarize(sq.area_share, options(decade_edges(-6, 2), worst));
+    sq.angle_summary = summarize(sq.angle, options(decade_edges(-6, 2), worst));
+    q.area_share_ok = q.area_share_ok && (sq.area_share.empty() || sq.area_share_summary.min >= floors.area_share);
+    q.surfaces.push_back(std::move(sq));
+  }
+  q.volume_share_ok = q.volume_share.empty() || q.volume_share_summary.min >= floors.volume_share;
+  q.mean_ratio_ok = q.mapped.mean_ratio.empty() ||
+                    q.mapped.mean_ratio_summary.min >= floors.mean_ratio_of_model * q.model_mean_ratio.min;
+  q.float32_ok = q.mapped.float32.certified();
+  return q;
+}
+
+std::vector<std::string> MapQuality::floor_lines() const {
+  std::vector<std::string> l;
+  const auto mark = [](bool ok) { return std::string(ok ? "met    " : "NOT met"); };
+  l.push_back(mark(volume_share_ok) + " volume share >= " + g(floors.volume_share) + " x the model's: smallest " +
+              g(volume_share_summary.min) + " (tet " + std::to_string(volume_share_summary.min_id) + "), " +
+              std::to_string(volume_share_summary.count_below(0.01)) + " tets below 0.01");
+  for (const SurfaceQuality& s : surfaces)
+    l.push_back(mark(s.area_share.empty() || s.area_share_summary.min >= floors.area_share) + " " + s.name +
+                " area share >= " + g(floors.area_share) + " x the model's: smallest " + g(s.area_share_summary.min) +
+                " (triangle " + std::to_string(s.area_share_summary.min_id) + ")");
+  l.push_back(mark(mean_ratio_ok) + " worst mean ratio >= " + g(floors.mean_ratio_of_model) + " x the model's worst (" +
+              g(model_mean_ratio.min) + "): " + g(mapped.mean_ratio_summary.min) + " (tet " +
+              std::to_string(mapped.mean_ratio_summary.min_id) + ")");
+  l.push_back(mark(float32_ok) + " rounded to float32 the map still certifies: " +
+              (mapped.float32.census_ran ? std::to_string(mapped.float32.census.zero + mapped.float32.census.negative) +
+                                               " non-positive tets after rounding"
+                                         : std::to_string(mapped.float32.overflow) + " coordinates overflow float32"));
+  return l;
+}
+
+}  // namespace vsdm
