@@ -11,6 +11,7 @@ add_executable(vsdm
   map_surface_command.cpp   # issue 5
   map_command.cpp           # issue 6: vSDM v1-v8
   map_output.cpp
+  quality_report.cpp        # issue 13: quality figures
   target_input.cpp
   mesh_image_command.cpp    # issue 4
   phantom_command.cpp       # issue 4

@@ -5,13 +5,16 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/quality_report.h"
 #include "cli/report.h"
 #include "io/common/file_util.h"
 #include "io/json/json_writer.h"
 #include "io/mesh/mesh_io.h"
 #include "io/common/parse_error.h"
 #include "kernel/exact/census.h"
+#include "kernel/mesh/topology.h"
 #include "kernel/mesh/validation.h"
+#include "mapping/metrics/map_quality.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {
@@ -22,6 +25,59 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 
 std::string short_hex(const std::string& h) { return h.substr(0, 16); }
+
+std::string labels_text(const std::vector<std::int32_t>& labels) {
+  std::string s;
+  for (const std::int32_t l : labels) s += (s.empty() ? "" : ",") + std::to_string(l);
+  return s;
+}
+
+// --quality (and --model): the figures of docs/quality.md, as text and as
+// the JSON "quality" member. A model that cannot be read or has other tets
+// is reported as an error of the quality section, not of the certificate.
+void quality_section(const TetMesh& mesh, const CheckOptions& opt, std::string& text, JsonWriter& j, double& ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  text += "  quality    (figures, not part of the certificate; docs/quality.md)\n";
+  j.key("quality");
+  if (opt.model_path.empty()) {
+    const MeshQuality q = mesh_quality(mesh);
+    text += mesh_quality_text(q, opt.max_ids);
+    write_mesh_quality_json(j, q, opt.max_ids);
+    ms = ms_since(t0);
+    return;
+  }
+  std::string error;
+  TetMesh model;
+  try {
+    model = read_mesh(opt.model_path);
+    if (model.tets != mesh.tets)
+      error = opt.model_path + " does not have the tets of the mesh checked (a map keeps the model's tets)";
+  } catch (const ParseError& e) {
+    error = e.what();
+  }
+  if (!error.empty()) {
+    text += "  ERROR      --model: " + error + "\n";
+    j.begin_object().key("error").value(error).end_object();
+    ms = ms_since(t0);
+    return;
+  }
+  const MeshTopology topo = MeshTopology::build(mesh);
+  std::vector<SurfaceInput> surfaces{{"OMS", topo.boundary_triangles()}};
+  for (const auto& labels : opt.structures)
+    surfaces.push_back({"IMS " + labels_text(labels), label_set_surface(mesh, topo, labels)});
+  MapQuality q;
+  try {
+    q = map_quality(model, mesh, surfaces);
+  } catch (const std::invalid_argument& e) {
+    text += "  ERROR      --model: " + std::string(e.what()) + "\n";
+    j.begin_object().key("error").value(e.what()).end_object();
+    ms = ms_since(t0);
+    return;
+  }
+  text += "  model      " + opt.model_path + "\n" + map_quality_text(q, opt.max_ids);
+  write_map_quality_json(j, q, opt.max_ids);
+  ms = ms_since(t0);
+}
 
 }  // namespace
 
@@ -125,10 +181,21 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
   j.key("census");
   if (census_ran) write_census_json(j, census, opt.max_ids);
   else j.null();
+  // Quality needs what the census needs, and a valid mesh for the surfaces.
+  double quality_ms = 0;
+  if (opt.quality) {
+    if (census_ran && val.valid()) {
+      quality_section(mesh, opt, text, j, quality_ms);
+    } else {
+      text += "  quality    not computed: the mesh is not valid\n";
+      j.key("quality").null();
+    }
+  }
   j.key("timings_ms").begin_object();
   j.key("read").value(read_ms);
   j.key("validate").value(val_ms);
   j.key("census").value(census_ms);
+  if (opt.quality) j.key("quality").value(quality_ms);
   j.end_object();
 
   const bool invalid = !val.valid() || (opt.require_ball && !val.mappable_to_ball());
@@ -154,21 +221,26 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
   j.key("verdict").value(out.verdict);
   j.key("exit_code").value(out.exit_code);
   j.end_object();
-  char tbuf[128];
-  std::snprintf(tbuf, sizeof tbuf, "  time       read %.1f ms, validate %.1f ms, census %.1f ms\n", read_ms, val_ms,
-                census_ms);
+  char tbuf[160];
+  std::snprintf(tbuf, sizeof tbuf, "  time       read %.1f ms, validate %.1f ms, census %.1f ms%s\n", read_ms, val_ms,
+                census_ms, opt.quality ? (", quality " + fmt("%.1f ms", quality_ms)).c_str() : "");
   out.text = text + tbuf + "  verdict    " + out.verdict + "\n";
   out.json = j.str();
   return out;
 }
 
 int run_check(const Args& args) {
-  const Options o(args, {"json", "inner", "max-ids"}, {"require-ball", "quiet"});
+  const Options o(args, {"json", "inner", "max-ids", "model"}, {"require-ball", "quiet", "quality"});
   if (o.positional().size() != 1) throw UsageError{"check takes exactly one mesh file"};
   CheckOptions opt;
   for (const std::string& s : o.values("inner")) opt.structures.push_back(parse_label_list("inner", s));
   opt.require_ball = o.flag("require-ball");
   opt.max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
+  opt.quality = o.flag("quality");
+  if (const auto m = o.value("model")) {
+    if (!opt.quality) throw UsageError{"--model needs --quality (it compares the mesh's quality with the model's)"};
+    opt.model_path = *m;
+  }
   const std::string& path = o.positional()[0];
   const auto json_path = o.value("json");
   if (json_path && same_file(*json_path, path)) throw UsageError{"--json would overwrite the input " + path};

@@ -47,6 +47,11 @@ struct CheckOptions {
   std::vector<std::vector<std::int32_t>> structures;  ///< --inner label sets
   bool require_ball = false;                          ///< not mappable -> invalid
   std::size_t max_ids = 20;                           ///< offender ids listed
+  /// --quality: mean ratio, inversion margin and the float32 census
+  /// (docs/quality.md); with model_path (--model), the map's figures
+  /// against that model too (volume and area shares).
+  bool quality = false;
+  std::string model_path;
 };
 
 struct CheckOutcome {

@@ -21,6 +21,7 @@
 #include "io/common/parse_error.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/certificate/map_certificate.h"
+#include "mapping/metrics/map_quality.h"
 #include "mapping/pipeline/vsdm_pipeline.h"
 #include "vsdm_version.h"
 
@@ -174,9 +175,16 @@ int run_map(const Args& args) {
     return kInternal;
   }
 
+  // Quality of the file read back against the model (docs/quality.md).
+  std::vector<SurfaceInput> surfaces{{"OMS", topo.boundary_triangles()}};
+  for (std::size_t k = 0; k < structures.size(); ++k)
+    surfaces.push_back({"IMS " + std::to_string(k + 1), structures[k].triangles});
+  if (run.same_connectivity) run.quality = map_quality(model, written, surfaces, QualityFloors{}, 10);
+
   if (vtu_path) {
+    run.vtu_path = *vtu_path;
     try {
-      write_mesh(*vtu_path, written, map_fields(result));
+      write_mesh(*vtu_path, written, map_fields(result, run.quality));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "vsdm map: %s\n", e.what());
       return kOutputError;

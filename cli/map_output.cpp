@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "cli/quality_report.h"
 #include "cli/report.h"
 #include "cli/target_input.h"
 #include "io/json/json_writer.h"
@@ -92,14 +93,16 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
   t += "  align      x -> " + fmt("%.6g", r.alignment.scale) + " (x - " + point_text(r.alignment.from) + ") + " +
        point_text(r.alignment.to) + "\n";
   t += "  seed       " + std::to_string(run.options.seed) + ", mu_v " + fmt("%.3g", run.options.mu_v) + "\n";
-  t += "\n  step  non-positive  constrained  OMS folded  IMS folded   time      what\n";
+  t += "\n  step  non-positive  constrained  OMS folded  IMS folded  min q    min rho  rho<.01   time      what\n";
   for (const VsdmStage& s : r.stages) {
     std::size_t ims = 0;
     for (const FoldCensus& f : s.ims_folds) ims += f.folded();
     char line[256];
-    std::snprintf(line, sizeof line, "  %-5s %12zu %12zu %11s %11s %7.2f s   %s\n", s.name.c_str(), non_positive(s.census),
-                  s.constrained_non_positive, s.has_oms_folds ? std::to_string(s.oms_folds.folded()).c_str() : "-",
-                  s.ims_folds.empty() ? "-" : std::to_string(ims).c_str(), s.seconds, s.title.c_str());
+    std::snprintf(line, sizeof line, "  %-5s %12zu %12zu %11s %11s  %-8.2g %-8.2g %7zu %7.2f s   %s\n", s.name.c_str(),
+                  non_positive(s.census), s.constrained_non_positive,
+                  s.has_oms_folds ? std::to_string(s.oms_folds.folded()).c_str() : "-",
+                  s.ims_folds.empty() ? "-" : std::to_string(ims).c_str(), s.min_mean_ratio, s.min_volume_share,
+                  s.volume_share_below_floor, s.seconds, s.title.c_str());
     t += line;
     for (const std::string& n : s.notes) t += "                " + n + "\n";
   }
@@ -138,6 +141,11 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
          (c.outside_others ? ", outside the others" : ", NOT shown outside the others") + "; " + c.surface.verdict() + "\n";
   }
   if (!run.same_connectivity) t += "  connectivity  the file's tets or labels differ from the model's (a bug)\n";
+  t += "\n  quality of the file read back against the model (figures, not part of the certificate; docs/quality.md)\n";
+  t += map_quality_text(run.quality, run.max_ids);
+  if (!run.vtu_path.empty())
+    t += "  vtu        " + run.vtu_path + ": Float64 points (the doubles certified); a float32 copy " +
+         (run.quality.mapped.float32.certified() ? "would still certify" : "would NOT certify (see float32 above)") + "\n";
   t += "  time       " + fmt("%.1f s", run.seconds) + ", peak memory " + fmt("%.0f MB", run.peak_mib) + "\n";
   if (!run.certified && !r.failure.empty()) t += "  why        " + r.failure + "\n";
   t += "  verdict    " + run.verdict() + "\n";
@@ -216,6 +224,9 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
     j.key("census");
     write_census_json(j, s.census, run.max_ids);
     j.key("constrained_non_positive").value(static_cast<std::uint64_t>(s.constrained_non_positive));
+    j.key("min_mean_ratio").value(s.min_mean_ratio);
+    j.key("min_volume_share_ratio").value(s.min_volume_share);
+    j.key("volume_share_below_0.01").value(static_cast<std::uint64_t>(s.volume_share_below_floor));
     if (s.has_oms_folds) {
       j.key("oms_folds");
       fold_json(j, s.oms_folds);
@@ -274,6 +285,12 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   for (const std::string& l : run.certificate.verdict()) j.value(l);
   j.end_array();
   j.end_object();
+  j.key("quality");
+  write_map_quality_json(j, run.quality, run.max_ids);
+  if (!run.vtu_path.empty()) {
+    j.key("vtu").begin_object().key("path").value(run.vtu_path).key("points").value("Float64");
+    j.key("float32_copy_certifies").value(run.quality.mapped.float32.certified()).end_object();
+  }
   j.key("seconds").value(run.seconds);
   j.key("certify_seconds").value(run.certify_seconds);
   j.key("peak_rss_mib").value(run.peak_mib);
@@ -284,12 +301,15 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   return j.str();
 }
 
-MeshFields map_fields(const VsdmResult& r) {
+MeshFields map_fields(const VsdmResult& r, const MapQuality& q) {
   MeshFields f;
   f.cell_fields.push_back({"e_angle", r.table.after_v8.e_angle});
   f.cell_fields.push_back({"e_vol", r.table.after_v8.e_vol});
   std::vector<double> label(r.mapped.labels.begin(), r.mapped.labels.end());
   f.cell_fields.push_back({"label", label});
+  f.cell_fields.push_back({"mean_ratio", q.mapped.mean_ratio});
+  f.cell_fields.push_back({"volume_share", q.volume_share});
+  f.cell_fields.push_back({"inversion_margin", q.mapped.margin});
   f.point_int_fields.push_back({"class", r.vertex_class});
   return f;
 }

@@ -9,6 +9,7 @@
 
 #include "io/mesh/mesh_io.h"
 #include "mapping/certificate/map_certificate.h"
+#include "mapping/metrics/map_quality.h"
 #include "mapping/pipeline/vsdm_pipeline.h"
 
 namespace vsdm::cli {
@@ -24,6 +25,8 @@ struct MapRun {
   std::size_t max_ids = 20;
   VolumeMapCertificate certificate;  ///< of the file read back
   bool same_connectivity = false;    ///< the file has the model's tets, labels and vertex count
+  MapQuality quality;                ///< of the file read back, against the model (docs/quality.md)
+  std::string vtu_path;              ///< --vtu, when written (Float64 points)
   bool certified = false;
   double certify_seconds = 0, seconds = 0, peak_mib = 0;
   /// One line starting with CERTIFIED or NOT CERTIFIED.
@@ -36,7 +39,8 @@ std::string map_text(const MapRun& run, const VsdmResult& result);
 /// The JSON report (tool, version, inputs with SHA-256, options, seed,
 /// stages, Table 1, certificate, output SHA-256, verdict, exit code).
 std::string map_json(const MapRun& run, const VsdmResult& result, int exit_code);
-/// Per-tet e_angle, e_vol (after v8) and label, per-vertex class.
-MeshFields map_fields(const VsdmResult& result);
+/// Per-tet e_angle, e_vol (after v8), label, mean_ratio, volume_share and
+/// inversion_margin, per-vertex class.
+MeshFields map_fields(const VsdmResult& result, const MapQuality& quality);
 
 }  // namespace vsdm::cli

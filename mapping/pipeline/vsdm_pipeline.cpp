@@ -9,6 +9,7 @@
 #include "kernel/exact/orientation.h"
 #include "kernel/mesh/topology.h"
 #include "kernel/mesh/validation.h"
+#include "mapping/metrics/tet_quality.h"
 #include "mapping/volume/preserving_map.h"
 #include "mapping/volume/relaxation.h"
 #include "mapping/target/sphere_target.h"
@@ -214,6 +215,10 @@ void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
     for (std::size_t k = 0; k < inner_.size(); ++k)
       st.ims_folds.push_back(FoldTest(inner_[k]).census(r_.mapped.points, ims_tris_[k]));
   st.constrained_non_positive = ConstrainedTets(r_.mapped, topo_, constrained_).non_positive();
+  const std::vector<double> q = mean_ratios(r_.mapped), rho = volume_share_ratios(aligned_, r_.mapped);
+  st.min_mean_ratio = q.empty() ? 0.0 : *std::min_element(q.begin(), q.end());
+  st.min_volume_share = rho.empty() ? 0.0 : *std::min_element(rho.begin(), rho.end());
+  st.volume_share_below_floor = static_cast<std::size_t>(std::count_if(rho.begin(), rho.end(), [](double x) { return x < 0.01; }));
   progress(st.name, 1.0,
            std::to_string(st.census.zero + st.census.negative) + " non-positive tets, " + fmt(st.seconds) + " s");
   if (opt_.on_stage) opt_.on_stage(st, r_.mapped);

@@ -125,6 +125,11 @@ struct VsdmStage {
   /// Non-positive tets whose four vertices are constrained (OMS/IMS).
   std::size_t constrained_non_positive = 0;
   std::size_t moves = 0;
+  /// Quality after the step (binary64 figures, docs/quality.md): the
+  /// smallest mean ratio, the smallest volume-share ratio against the model,
+  /// and the tets whose volume share is below 1/100 of the model's.
+  double min_mean_ratio = 0, min_volume_share = 0;
+  std::size_t volume_share_below_floor = 0;
   double energy_before = 0, energy_after = 0;  ///< v4, v8: E_v of Eq. (7)
   std::vector<std::string> notes;
   std::vector<StageReport> msdm;     ///< v1, v5: the mSDM stages
