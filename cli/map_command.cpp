@@ -70,7 +70,7 @@ class StageProgress {
 int run_map(const Args& args) {
   const Options o(args,
                   {"target", "output", "report", "vtu", "seed", "threads", "mu-v", "fill", "sweeps", "inner-margin", "inner-attempts",
-                   "max-ids"},
+                   "max-ids", "quality-passes", "quality-goal"},
                   {"quiet"});
   if (o.positional().size() != 1) throw UsageError{"map takes one model (a labelled tet mesh)"};
   const std::string& model_path = o.positional()[0];
@@ -104,6 +104,9 @@ int run_map(const Args& args) {
   opt.inner_margin = o.double_value("inner-margin", opt.inner_margin, 0.0, 0.5);
   opt.inner_attempts = static_cast<std::size_t>(
       o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
+  opt.quality_passes = static_cast<std::size_t>(
+      o.int_value("quality-passes", static_cast<std::int64_t>(opt.quality_passes), 0, 100000));
+  opt.quality_goal = o.double_value("quality-goal", opt.quality_goal, 1.0, 1000.0);
   const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const bool quiet = o.flag("quiet");
   StageProgress progress(quiet);

@@ -26,6 +26,12 @@ std::size_t it_before_v8(const VsdmResult& r) {
   return 0;
 }
 
+bool ran_v9(const VsdmResult& r) {
+  for (const VsdmStage& s : r.stages)
+    if (s.name == "v9") return true;
+  return false;
+}
+
 void fold_json(JsonWriter& j, const FoldCensus& f) {
   j.begin_object();
   j.key("faces").value(static_cast<std::uint64_t>(f.faces));
@@ -119,8 +125,9 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
   };
   t += row("before v8", it_before_v8(r), r.table.before_v8);
   t += row("after v8 ", r.table.inverted, r.table.after_v8);
-  t += "  (v8 fixes the IMS vertices, so e_d is the same in both rows; the paper: IT 0, r_angle 66.2 -> 78.1 %, "
-       "r_vol 63.2 -> 75.7 %)\n";
+  if (ran_v9(r)) t += row("after v9 ", r.table.inverted, r.table.final_figures);
+  t += std::string("  (e_d is the result's") + (ran_v9(r) ? ", after v9, which slides IMS vertices along their ITS" : "") +
+       "; v8 fixes the IMS vertices; the paper: IT 0, r_angle 66.2 -> 78.1 %, r_vol 63.2 -> 75.7 %)\n";
   for (std::size_t k = 0; k < r.table.e_d.size(); ++k) {
     const SurfaceDistance& e = r.table.e_d[k];
     t += "  e_d IMS" + std::to_string(k + 1) + "   " + fmt("%.4g", e.model_to_target) + " (IMS -> ITS, " +
@@ -182,6 +189,8 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("preserving_sweeps").value(static_cast<std::uint64_t>(run.options.preserving_sweeps));
   j.key("inner_attempts").value(static_cast<std::uint64_t>(run.options.inner_attempts));
   j.key("threads").value(static_cast<std::uint64_t>(run.options.threads));
+  j.key("quality_passes").value(static_cast<std::uint64_t>(run.options.quality_passes));
+  j.key("quality_goal").value(run.options.quality_goal);
   j.end_object();
   j.key("chords").begin_array();  // of the model (kernel/repair/chords.h)
   for (std::size_t k = 0; k < r.chords.outer.size(); ++k) {
@@ -263,6 +272,8 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   distortion_json(j, r.table.before_v8);
   j.key("after_v8");
   distortion_json(j, r.table.after_v8);
+  j.key("final");  // after v9 when it ran (not in the paper), else after v8
+  distortion_json(j, r.table.final_figures);
   j.end_object();
   j.key("output").begin_object().key("path").value(run.out_path).key("sha256").value(run.out_sha256);
   j.key("same_connectivity").value(run.same_connectivity).end_object();
@@ -303,8 +314,8 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
 
 MeshFields map_fields(const VsdmResult& r, const MapQuality& q) {
   MeshFields f;
-  f.cell_fields.push_back({"e_angle", r.table.after_v8.e_angle});
-  f.cell_fields.push_back({"e_vol", r.table.after_v8.e_vol});
+  f.cell_fields.push_back({"e_angle", r.table.final_figures.e_angle});
+  f.cell_fields.push_back({"e_vol", r.table.final_figures.e_vol});
   std::vector<double> label(r.mapped.labels.begin(), r.mapped.labels.end());
   f.cell_fields.push_back({"label", label});
   f.cell_fields.push_back({"mean_ratio", q.mapped.mean_ratio});

@@ -23,6 +23,7 @@ add_library(vsdm_mapping
   volume/correction.cpp                 # v3/v7: Correction method 1 (vsdm untangle)
   volume/surface_correction.cpp         # v3/v7: Correction method 2
   volume/preserving_map.cpp             # v4/v8, Eqs. (7)-(10)
+  volume/quality_optimization.cpp       # v9: max-min quality (issue 13)
   # metrics/: Table 1 and the mSDM figures
   metrics/volume_distortion.cpp         # r_angle, r_vol
   metrics/surface_distance.cpp          # e_d, Eq. (11)

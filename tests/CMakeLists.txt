@@ -78,6 +78,7 @@ add_executable(test_mapping
   mapping/volume/correction.cpp
   mapping/volume/surface_correction.cpp
   mapping/volume/preserving_map.cpp
+  mapping/volume/quality_optimization.cpp
   mapping/metrics/volume_distortion.cpp
   mapping/metrics/surface_distance.cpp
   mapping/metrics/distribution.cpp

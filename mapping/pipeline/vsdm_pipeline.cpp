@@ -10,7 +10,9 @@
 #include "kernel/mesh/topology.h"
 #include "kernel/mesh/validation.h"
 #include "mapping/metrics/tet_quality.h"
+#include "mapping/certificate/map_certificate.h"
 #include "mapping/volume/preserving_map.h"
+#include "mapping/volume/quality_optimization.h"
 #include "mapping/volume/relaxation.h"
 #include "mapping/target/sphere_target.h"
 #include "mapping/volume/surface_correction.h"
@@ -152,6 +154,8 @@ class Pipeline {
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void v5(std::size_t attempt);
   void inner_steps();
+  void v9();
+  bool certifies_in_memory();
   void table();
 
   const TetMesh& model_;
@@ -512,6 +516,66 @@ void Pipeline::inner_steps() {
   stage_done(st, t0);
 }
 
+// The map's certificate on the positions in memory (the file's is the
+// caller's; shortest round-trip writing makes them the same doubles).
+bool Pipeline::certifies_in_memory() {
+  std::vector<InnerStructure> structures;
+  for (std::size_t k = 0; k < inner_.size(); ++k) structures.push_back({spec_.inner[k].labels, ims_tris_[k], &inner_[k]});
+  return certify_volume_map(r_.mapped, topo_, *outer_, structures).certified();
+}
+
+void Pipeline::v9() {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = "v9";
+  st.title = "max-min quality optimisation, OMS and IMS along their targets (issue 13)";
+  const std::vector<Point3> before = r_.mapped.points;
+  const bool certified_before = certifies_in_memory();
+  std::vector<ConstrainedSurface> surfaces;
+  surfaces.push_back({outer_.get(), oms_tris_});
+  QualityOptimizationOptions qo;
+  qo.goal = opt_.quality_goal;
+  qo.max_passes = opt_.quality_passes;
+  qo.min_r_angle = r_.table.after_v8.r_angle;
+  qo.min_r_vol = r_.table.after_v8.r_vol;
+  qo.surface_of.assign(r_.mapped.points.size(), -1);
+  for (std::size_t v = 0; v < oms_.size(); ++v)
+    if (oms_[v]) qo.surface_of[v] = 0;
+  for (std::size_t k = 0; k < inner_.size(); ++k) {
+    surfaces.push_back({&inner_[k], ims_tris_[k]});
+    for (const Triangle& t : ims_tris_[k])
+      for (const std::int32_t v : t) qo.surface_of[v] = static_cast<std::int32_t>(k + 1);
+  }
+  qo.progress = [&](const QualityOptimizationOptions::Progress& p) {
+    progress("v9", static_cast<double>(p.pass) / static_cast<double>(qo.max_passes),
+             "pass " + std::to_string(p.pass) + ": " + std::to_string(p.moves) + " moves, " +
+                 std::to_string(p.below_floor) + " elements below the floors, smallest score " + fmt(p.min_score));
+  };
+  const QualityOptimizationReport qr = optimize_quality(r_.mapped, aligned_, topo_, surfaces, qo);
+  st.moves = qr.free_moves + qr.surface_moves;
+  st.notes.push_back(std::to_string(qr.passes) + " passes, " + std::to_string(qr.visits) + " visits, " +
+                     std::to_string(qr.free_moves) + " free and " + std::to_string(qr.surface_moves) +
+                     " surface moves (best trials refused: " + std::to_string(qr.refused_sign) + " by the exact sign, " +
+                     std::to_string(qr.refused_fold) + " by the fold test, " + std::to_string(qr.refused_off_target) +
+                     " off target)" + (qr.budget_exhausted ? "; the work budget ran out" : "") + "; " +
+                     std::to_string(qr.polish_sweeps) + " polish sweeps, " + std::to_string(qr.polish_moves) + " moves" +
+                     (qr.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""));
+  st.notes.push_back("smallest tet score " + fmt(qr.before.min_tet_score) + " -> " + fmt(qr.after.min_tet_score) +
+                     ", triangle score " + fmt(qr.before.min_triangle_score) + " -> " + fmt(qr.after.min_triangle_score) +
+                     " (1 = at the floors); below the floors: " + std::to_string(qr.before.tets_below_floor) + " -> " +
+                     std::to_string(qr.after.tets_below_floor) + " tets, " +
+                     std::to_string(qr.before.triangles_below_floor) + " -> " +
+                     std::to_string(qr.after.triangles_below_floor) + " triangles; " +
+                     std::to_string(qr.raised_tets.size()) + " tets raised above them");
+  // Every move kept the certificate's conditions; the whole certificate
+  // is checked again all the same, and v9 is undone if it cost it.
+  if (certified_before && !certifies_in_memory()) {
+    r_.mapped.points = before;
+    st.notes.push_back("undone: the map certified before v9 and not after it (a bug; please report it)");
+  }
+  stage_done(st, t0);
+}
+
 void Pipeline::table() {
   const VsdmStage& last = r_.stages.back();
   r_.table.inverted = last.census.zero + last.census.negative;
@@ -553,6 +617,11 @@ VsdmResult Pipeline::run() {
   preserve("v4", oms_);
   if (!spec_.inner.empty()) inner_steps();
   preserve("v8", constrained_);
+  r_.table.final_figures = r_.table.after_v8;
+  if (opt_.quality_passes > 0 && r_.stages.back().census.all_positive()) {
+    v9();
+    r_.table.final_figures = volume_distortion(aligned_, r_.mapped);
+  }
   table();
   r_.all_positive = r_.stages.back().census.all_positive();
   if (!r_.all_positive) {

@@ -13,6 +13,10 @@
 //   v6     relaxation of the inner vertices, OMS and IMS fixed
 //   v7     Correction methods 1 and 2 (IMS along their ITS, OMS along the OTS)
 //   v8     angle- and volume-preserving mapping, OMS and IMS fixed
+//   v9     (not in the paper; issue 13) max-min quality optimisation of the
+//          worst tets and surface triangles, OMS and IMS vertices sliding
+//          along their targets (mapping/volume/quality_optimization.h); kept
+//          only if the map certifies after it whenever it did before
 //
 // After every step the exact census of the tets (and from v1 on the exact
 // foldover census of the OMS about the OTS centre, from v5 on of each IMS
@@ -98,6 +102,10 @@ struct VsdmOptions {
   /// v4 with other mSDM seeds, up to this many attempts in all; the attempt
   /// with the fewest non-positive tets is kept (each is in the stage list).
   std::size_t inner_attempts = 3;
+  /// v9: passes of the quality optimisation (0: no v9) and its goal (the
+  /// elements scoring below it are worked on; 1 means "at the floors").
+  std::size_t quality_passes = 12;
+  double quality_goal = 2.0;
   MsdmOptions msdm;                  ///< v1 and v5 (seed and on_stage are set per call)
   /// The work bound of each correction step (v3, and v7 per attempt):
   /// machine-independent units (mapping/volume/correction.h), about 20 s of
@@ -140,6 +148,8 @@ struct Table1 {
   std::size_t inverted = 0;                  ///< IT: non-positive tets of the result
   std::vector<SurfaceDistance> e_d;          ///< per IMS, in the model's units
   VolumeDistortion before_v8, after_v8;      ///< r_angle, r_vol (and per-tet errors after)
+  /// After v9 (the result's figures; equal to after_v8 when v9 did not run).
+  VolumeDistortion final_figures;
 };
 
 struct VsdmResult {

@@ -1,0 +1,586 @@
+// Step v9: max-min quality optimisation of a certified map (see the header).
+//
+//   state: the mesh, per pass the mapped totals (volume, each surface's area)
+//   per pass:
+//     bad = elements with score < goal; V = their movable vertices
+//     for v in V, ascending by the smallest score of its ball:
+//       trials(v) -> best by leximin of the capped ball scores, accepted
+//       only if exact positivity (and, constrained, no fold, on target)
+//   ends when nothing is below the goal, a pass moves nothing, or the
+//   budget runs out.
+#include "mapping/volume/quality_optimization.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "kernel/exact/census.h"
+#include "kernel/exact/orientation.h"
+#include "kernel/link/kernel_polytope.h"
+#include "kernel/link/link_kernel.h"
+#include "mapping/metrics/surface_distortion.h"
+#include "mapping/metrics/tet_quality.h"
+#include "mapping/metrics/volume_distortion.h"
+
+namespace vsdm {
+namespace {
+
+Point3 lerp(const Point3& a, const Point3& b, double t) {
+  return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+}
+
+double dist(const Point3& a, const Point3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+bool finite(const Point3& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+
+class Optimizer {
+ public:
+  Optimizer(TetMesh& mesh, const TetMesh& model, const MeshTopology& topo, const std::vector<ConstrainedSurface>& s,
+            const QualityOptimizationOptions& opt)
+      : m_(mesh), model_(model), topo_(topo), surfaces_(s), opt_(opt), movable_(mesh.points.size(), 0),
+        moved_(mesh.points.size(), 0) {
+    const std::size_t nt = model.tets.size();
+    share0_.resize(nt);
+    eta0_.resize(nt);
+    double w = 0;
+    for (std::size_t t = 0; t < nt; ++t) {
+      const Tet& k = model.tets[t];
+      share0_[t] = signed_volume_approx(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]);
+      w += share0_[t];
+      eta0_[t] = mean_ratio_magnitude(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]);
+    }
+    for (double& x : share0_) x /= w;
+    // Surface triangles around each vertex, and their model shapes.
+    std::vector<std::size_t> count(mesh.points.size() + 1, 0);
+    for (std::size_t si = 0; si < s.size(); ++si) {
+      centres_.push_back(*s[si].target->star_centre());
+      const std::vector<FaceShape> f = face_shapes(model.points, s[si].triangles);
+      const double total = total_area(f);
+      area0_.emplace_back();
+      angle0_.emplace_back();
+      for (const FaceShape& x : f) {
+        area0_.back().push_back(x.area / total);
+        angle0_.back().push_back(x.angle);
+      }
+      for (const Triangle& t : s[si].triangles)
+        for (const std::int32_t v : t) ++count[v + 1];
+    }
+    for (std::size_t v = 0; v < mesh.points.size(); ++v) count[v + 1] += count[v];
+    tri_offsets_ = count;
+    tri_refs_.resize(count.back());
+    std::vector<std::size_t> fill(count.begin(), count.end() - 1);
+    for (std::size_t si = 0; si < s.size(); ++si)
+      for (std::size_t f = 0; f < s[si].triangles.size(); ++f)
+        for (const std::int32_t v : s[si].triangles[f])
+          tri_refs_[fill[v]++] = {static_cast<std::int32_t>(si), static_cast<std::int32_t>(f)};
+    for (std::size_t v = 0; v < mesh.points.size(); ++v) {
+      if (!opt.fixed.empty() && opt.fixed[v]) continue;
+      if (topo.one_ball(static_cast<std::int32_t>(v)).empty()) continue;
+      bool other = false;
+      for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r)
+        other = other || tri_refs_[r].first != opt.surface_of[v];
+      movable_[v] = !other;
+    }
+    refresh_totals();
+  }
+
+  // The mapped totals that the shares divide by, held fixed within a pass
+  // (a move changes them by one ball's worth).
+  void refresh_totals() {
+    double w = 0;
+    for (const Tet& k : m_.tets) w += signed_volume_approx(m_.points[k[0]], m_.points[k[1]], m_.points[k[2]], m_.points[k[3]]);
+    inv_w1_ = 1.0 / w;
+    inv_s1_.clear();
+    for (const ConstrainedSurface& s : surfaces_) inv_s1_.push_back(1.0 / total_area(face_shapes(m_.points, s.triangles)));
+  }
+
+  double tet_score(std::int32_t t) const {
+    const Tet& k = m_.tets[t];
+    const Point3 &a = m_.points[k[0]], &b = m_.points[k[1]], &c = m_.points[k[2]], &d = m_.points[k[3]];
+    const double rho = signed_volume_approx(a, b, c, d) * inv_w1_ / share0_[t];
+    const double sigma = eta0_[t] > 0 ? mean_ratio_magnitude(a, b, c, d) / eta0_[t] : 1.0;
+    return std::min(rho / opt_.volume_share_floor, sigma / opt_.shape_floor);
+  }
+
+  double triangle_score(std::int32_t s, std::int32_t f) const {
+    const Triangle& t = surfaces_[s].triangles[f];
+    const FaceShape x = face_shape(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]]);
+    const double alpha = x.area * inv_s1_[s] / area0_[s][f];
+    double beta = INFINITY;
+    for (int i = 0; i < 3; ++i) beta = std::min(beta, angle0_[s][f][i] > 0 ? x.angle[i] / angle0_[s][f][i] : 1.0);
+    return std::min(alpha / opt_.area_share_floor, beta / opt_.angle_floor);
+  }
+
+  // The scores of v's ball (its tets, then its surface triangles when v is
+  // constrained), in that order.
+  void ball_scores_in_order(std::int32_t v, std::vector<double>& out) const {
+    out.clear();
+    for (const std::int32_t t : topo_.one_ball(v)) out.push_back(tet_score(t));
+    for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r)
+      out.push_back(triangle_score(tri_refs_[r].first, tri_refs_[r].second));
+  }
+
+  // The same capped at the goal, ascending.
+  void ball_scores(std::int32_t v, std::vector<double>& out) const {
+    ball_scores_in_order(v, out);
+    for (double& x : out) x = std::min(opt_.goal, x);
+    std::sort(out.begin(), out.end());
+  }
+
+  // The polish rule, element by element: an element at or above `keep`
+  // (half way from the floors to the goal) stays there, one below it gets
+  // no worse. So the smallest score never falls and no element crosses the
+  // floors downwards.
+  bool keeps_scores(const std::vector<double>& before, const std::vector<double>& after) const {
+    const double keep = 0.5 * (1.0 + opt_.goal);
+    for (std::size_t i = 0; i < before.size(); ++i)
+      if (after[i] < std::min(before[i], keep)) return false;
+    return true;
+  }
+
+  // The distortion of v's ball as Table 1 counts it: per tet, a smooth step
+  // S(x) = 1 / (1 + exp(-8 (x - 1))) of its mean face-angle error over
+  // r_angle's threshold 0.3 pi / 3, plus S of its volume-share error over
+  // r_vol's threshold 0.3 / N (mapping/metrics/volume_distortion.h): about
+  // the number of the ball's tets that fail the two thresholds. A
+  // tie-breaker between trials of equal scores, and what the polish lowers.
+  // (A linear sum of the errors, like E_v, lowered r_vol on the brain: it
+  // spends its moves on tets far over the threshold, which count once.)
+  static double over_threshold(double x) { return 1.0 / (1.0 + std::exp(-8.0 * (x - 1.0))); }
+
+  double ball_distortion(std::int32_t v) const {
+    const double angle_unit = 0.3 * 3.14159265358979323846 / 3, vol_unit = 0.3 / static_cast<double>(m_.tets.size());
+    double e = 0;
+    for (const std::int32_t t : topo_.one_ball(v)) {
+      const Tet& k = m_.tets[t];
+      double err = 0;
+      for (int f = 0; f < 4; ++f) {
+        const int* q = kFaceOpposite[f];
+        double a[3], b[3];
+        fast_angles(model_.points[k[q[0]]], model_.points[k[q[1]]], model_.points[k[q[2]]], a);
+        fast_angles(m_.points[k[q[0]]], m_.points[k[q[1]]], m_.points[k[q[2]]], b);
+        err += std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]) + std::fabs(b[2] - a[2]);
+      }
+      const double share = signed_volume_approx(m_.points[k[0]], m_.points[k[1]], m_.points[k[2]], m_.points[k[3]]) * inv_w1_;
+      e += over_threshold(err / 12 / angle_unit) + over_threshold(std::fabs(share - share0_[t]) / vol_unit);
+    }
+    return e;
+  }
+
+  // The corner angles of a triangle from one cross product and two atan2
+  // (the third is pi minus the others), as in the preserving map.
+  static void fast_angles(const Point3& a, const Point3& b, const Point3& c, double out[3]) {
+    const double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double ac[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double bc[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
+    const double cr[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
+    const double sn = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    out[0] = std::atan2(sn, ab[0] * ac[0] + ab[1] * ac[1] + ab[2] * ac[2]);
+    out[1] = std::atan2(sn, -(ab[0] * bc[0] + ab[1] * bc[1] + ab[2] * bc[2]));
+    out[2] = std::max(0.0, 3.14159265358979323846 - out[0] - out[1]);
+  }
+
+  // Leximin over the capped scores (a beats b by more than rounding at the
+  // first place where they differ): 1, b beats a: -1, equal: 0.
+  static int compare(const std::vector<double>& a, const std::vector<double>& b) {
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+      const double tol = 1e-9 * std::max(std::fabs(a[i]), std::fabs(b[i]));
+      if (a[i] > b[i] + tol) return 1;
+      if (a[i] < b[i] - tol) return -1;
+    }
+    return 0;
+  }
+
+  bool ball_positive(std::int32_t v) const {
+    for (const std::int32_t t : topo_.one_ball(v))
+      if (tet_orientation(m_, static_cast<std::size_t>(t)) != Sign::Positive) return false;
+    return true;
+  }
+
+  bool surface_positive(std::int32_t v) const {
+    for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r) {
+      const Triangle& f = surfaces_[tri_refs_[r].first].triangles[tri_refs_[r].second];
+      if (orientation(centres_[tri_refs_[r].first], m_.points[f[0]], m_.points[f[1]], m_.points[f[2]]) != Sign::Positive)
+        return false;
+    }
+    return true;
+  }
+
+  // polish: also short steps along the axes (v8's pattern), for moves
+  // that only lower the distortion.
+  void trials(std::int32_t v, bool polish, std::vector<Point3>& out) const {
+    out.clear();
+    const Point3 x = m_.points[v];
+    const std::vector<std::int32_t> link = link_vertices(m_, topo_, v);
+    Point3 centroid{0, 0, 0};
+    double edge = 0;
+    for (const std::int32_t w : link) {
+      for (int k = 0; k < 3; ++k) centroid[k] += m_.points[w][k] / static_cast<double>(link.size());
+      edge += dist(x, m_.points[w]) / static_cast<double>(link.size());
+    }
+    for (const double f : {1.0, 0.5, 0.25}) out.push_back(lerp(x, centroid, f));
+    if (polish)
+      for (const double h : {0.1, 0.03})
+        for (int k = 0; k < 3; ++k)
+          for (const double sg : {-1.0, 1.0}) {
+            Point3 p = x;
+            p[k] += sg * h * edge;
+            out.push_back(p);
+          }
+    if (!polish) add_quality_trials(v, x, out);
+    const std::int32_t s = opt_.surface_of[v];
+    if (s < 0) return;
+    // Constrained: everything projected onto the target, plus moves along it.
+    const TargetSurface& target = *surfaces_[s].target;
+    for (Point3& p : out) p = target.project(p);
+    add_surface_trials(v, x, edge, target, out);
+  }
+
+  // The kernel centroid and the apex of a regular tet on the face opposite
+  // v in its worst tet, and points on the way to each.
+  void add_quality_trials(std::int32_t v, const Point3& x, std::vector<Point3>& out) const {
+    // The kernel centroid: deep inside the region where the ball is positive.
+    const ApproxPolytope poly = approx_kernel_polytope(link_halfspaces(m_, topo_, v), link_box(m_, topo_, v));
+    Point3 kc;
+    if (!poly.empty() && approx_volume_centroid(poly, kc) > 0)
+      for (const double f : {1.0, 0.5, 0.2}) out.push_back(lerp(x, kc, f));
+    // The apex of a regular tet on the face opposite v in its worst tet.
+    std::int32_t worst = -1;
+    double ws = INFINITY;
+    for (const std::int32_t t : topo_.one_ball(v)) {
+      const double s = tet_score(t);
+      if (s < ws) ws = s, worst = t;
+    }
+    if (worst >= 0) {
+      const Tet& k = m_.tets[worst];
+      int at = 0;
+      while (k[at] != v) ++at;
+      const int* lf = kLinkFace[at];
+      const Point3 &a = m_.points[k[lf[0]]], &b = m_.points[k[lf[1]]], &c = m_.points[k[lf[2]]];
+      // The link face's normal points to the side where the tet is positive.
+      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      Point3 n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (nl > 0) {
+        const double h = std::sqrt(2.0 / 3.0) * (dist(a, b) + dist(b, c) + dist(c, a)) / 3.0;
+        const Point3 apex{(a[0] + b[0] + c[0]) / 3 + h * n[0] / nl, (a[1] + b[1] + c[1]) / 3 + h * n[1] / nl,
+                          (a[2] + b[2] + c[2]) / 3 + h * n[2] / nl};
+        for (const double f : {1.0, 0.5, 0.25, 0.1, 0.03}) out.push_back(lerp(x, apex, f));
+      }
+    }
+  }
+
+  // A constrained vertex's moves along its target: towards the mean of its
+  // surface neighbours, and steps in eight tangent directions.
+  void add_surface_trials(std::int32_t v, const Point3& x, double edge, const TargetSurface& target,
+                          std::vector<Point3>& out) const {
+    Point3 sc{0, 0, 0};
+    std::size_t n = 0;
+    for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r)
+      for (const std::int32_t w : surfaces_[tri_refs_[r].first].triangles[tri_refs_[r].second])
+        if (w != v) {
+          for (int k = 0; k < 3; ++k) sc[k] += m_.points[w][k];
+          ++n;
+        }
+    if (n > 0) {
+      for (double& c : sc) c /= static_cast<double>(n);
+      for (const double f : {1.0, 0.5}) out.push_back(target.project(lerp(x, sc, f)));
+    }
+    const Point3 nrm = target.normal(x);
+    const Point3 a = std::fabs(nrm[0]) < 0.9 ? Point3{1, 0, 0} : Point3{0, 1, 0};
+    Point3 t1{nrm[1] * a[2] - nrm[2] * a[1], nrm[2] * a[0] - nrm[0] * a[2], nrm[0] * a[1] - nrm[1] * a[0]};
+    const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+    for (double& c : t1) c /= l1;
+    const Point3 t2{nrm[1] * t1[2] - nrm[2] * t1[1], nrm[2] * t1[0] - nrm[0] * t1[2], nrm[0] * t1[1] - nrm[1] * t1[0]};
+    for (const double h : {0.2, 0.05, 0.01})
+      for (int k = 0; k < 8; ++k) {
+        const double c = std::cos(k * 0.7853981633974483) * h * edge, sn = std::sin(k * 0.7853981633974483) * h * edge;
+        out.push_back(target.project({x[0] + c * t1[0] + sn * t2[0], x[1] + c * t1[1] + sn * t2[1], x[2] + c * t1[2] + sn * t2[2]}));
+      }
+  }
+
+  // One visit of v: the best accepted trial, if it beats the current ball.
+  // One visit of v. Among the trials that pass the exact rules, the ones
+  // that raise the ball's capped scores (leximin) come first: of those that
+  // gain at least half of the best gain of the smallest score, the one that
+  // disturbs Table 1 least. Otherwise (and in the polish sweeps, which visit
+  // v even when its ball is at the goal) the trial that only lowers that
+  // distortion, if any. Returns 2 for a raise, 1 for a distortion move, 0
+  // for none.
+  int visit(std::int32_t v, bool polish, QualityOptimizationReport& rep) {
+    ball_scores(v, cur_);
+    if (cur_.empty() || (!polish && cur_.front() >= opt_.goal)) return 0;
+    if (polish) ball_scores_in_order(v, cur_in_order_);
+    trials(v, polish, pts_);
+    const Point3 x = m_.points[v];
+    const std::int32_t s = opt_.surface_of[v];
+    const TargetSurface* target = s >= 0 ? surfaces_[s].target : nullptr;
+    const double e0 = ball_distortion(v);
+    cands_.clear();
+    for (const Point3& p : pts_) {
+      if (!finite(p) || p == x) continue;
+      m_.points[v] = p;
+      bool ok = false, raises = false;
+      double e = 0;
+      if (polish) {
+        ball_scores_in_order(v, try_);
+        ok = keeps_scores(cur_in_order_, try_) && (e = ball_distortion(v)) < e0 * (1 - 1e-9);
+      } else {
+        ball_scores(v, try_);
+        const int c = compare(try_, cur_);
+        raises = c > 0;
+        e = c >= 0 ? ball_distortion(v) : 0.0;
+        ok = c > 0 || (c == 0 && e < e0 * (1 - 1e-9));
+      }
+      if (ok && target && !(target->distance(p) <= opt_.on_target_tolerance * target->size())) {
+        ++rep.refused_off_target;
+        ok = false;
+      }
+      if (ok && !ball_positive(v)) {
+        ++rep.refused_sign;
+        ok = false;
+      }
+      if (ok && target && !surface_positive(v)) {
+        ++rep.refused_fold;
+        ok = false;
+      }
+      if (ok) {
+        if (polish) ball_scores(v, try_);
+        cands_.push_back({p, try_.front(), e, raises});
+      }
+      m_.points[v] = x;
+    }
+    double best_front = -INFINITY;
+    bool raise = false;
+    for (const Candidate& c : cands_)
+      if (c.raises) {
+        raise = true;
+        best_front = std::max(best_front, c.front);
+      }
+    const double need = raise ? cur_.front() + 0.5 * (best_front - cur_.front()) : -INFINITY;
+    const Candidate* pick = nullptr;
+    for (const Candidate& c : cands_)
+      if (c.raises == raise && c.front >= need - 1e-9 * std::fabs(need) && (!pick || c.distortion < pick->distortion))
+        pick = &c;
+    if (!pick) return 0;
+    m_.points[v] = pick->p;
+    moved_[v] = 1;
+    ++(s >= 0 ? rep.surface_moves : rep.free_moves);
+    return raise ? 2 : 1;
+  }
+
+  QualityScores scores(std::vector<std::uint8_t>* below_floor = nullptr) const {
+    QualityScores q;
+    q.min_tet_score = q.min_triangle_score = INFINITY;
+    if (below_floor) below_floor->assign(m_.tets.size(), 0);
+    for (std::size_t t = 0; t < m_.tets.size(); ++t) {
+      const double s = tet_score(static_cast<std::int32_t>(t));
+      if (s < q.min_tet_score) q.min_tet_score = s, q.worst_tet = static_cast<std::int32_t>(t);
+      q.tets_below_floor += s < 1;
+      q.tets_below_goal += s < opt_.goal;
+      if (below_floor && s < 1) (*below_floor)[t] = 1;
+    }
+    for (std::size_t si = 0; si < surfaces_.size(); ++si)
+      for (std::size_t f = 0; f < surfaces_[si].triangles.size(); ++f) {
+        const double s = triangle_score(static_cast<std::int32_t>(si), static_cast<std::int32_t>(f));
+        q.min_triangle_score = std::min(q.min_triangle_score, s);
+        q.triangles_below_floor += s < 1;
+        q.triangles_below_goal += s < opt_.goal;
+      }
+    return q;
+  }
+
+  // The movable vertices that moved and their movable link vertices: where
+  // the polish sweeps look.
+  std::vector<std::int32_t> moved_region() const {
+    std::vector<std::uint8_t> in(m_.points.size(), 0);
+    for (std::size_t v = 0; v < m_.points.size(); ++v)
+      if (moved_[v]) {
+        in[v] = 1;
+        for (const std::int32_t w : link_vertices(m_, topo_, static_cast<std::int32_t>(v))) in[w] = movable_[w];
+      }
+    std::vector<std::int32_t> out;
+    for (std::size_t v = 0; v < in.size(); ++v)
+      if (in[v]) out.push_back(static_cast<std::int32_t>(v));
+    return out;
+  }
+
+  // The movable vertices of the elements below the goal, worst ball first.
+  std::vector<std::int32_t> work() const {
+    std::vector<std::uint8_t> in(m_.points.size(), 0);
+    for (std::size_t t = 0; t < m_.tets.size(); ++t) {
+      if (tet_score(static_cast<std::int32_t>(t)) < opt_.goal)
+        for (const std::int32_t v : m_.tets[t]) in[v] = movable_[v];
+    }
+    for (std::size_t si = 0; si < surfaces_.size(); ++si)
+      for (std::size_t f = 0; f < surfaces_[si].triangles.size(); ++f)
+        if (triangle_score(static_cast<std::int32_t>(si), static_cast<std::int32_t>(f)) < opt_.goal)
+          for (const std::int32_t v : surfaces_[si].triangles[f]) in[v] = movable_[v];
+    // Free vertices first (their moves disturb no surface map), then the
+    // constrained ones; each group worst ball first.
+    std::vector<std::tuple<bool, double, std::int32_t>> order;
+    std::vector<double> b;
+    for (std::size_t v = 0; v < in.size(); ++v)
+      if (in[v]) {
+        ball_scores(static_cast<std::int32_t>(v), b);
+        order.emplace_back(opt_.surface_of[v] >= 0, b.empty() ? opt_.goal : b.front(), static_cast<std::int32_t>(v));
+      }
+    std::sort(order.begin(), order.end());
+    std::vector<std::int32_t> out;
+    for (const auto& o : order) out.push_back(std::get<2>(o));
+    return out;
+  }
+
+ private:
+  TetMesh& m_;
+  const TetMesh& model_;
+  const MeshTopology& topo_;
+  const std::vector<ConstrainedSurface>& surfaces_;
+  const QualityOptimizationOptions& opt_;
+  std::vector<double> share0_, eta0_;                     // per tet: model volume share, mean ratio
+  std::vector<std::vector<double>> area0_;                // per surface, per triangle: model area share
+  std::vector<std::vector<std::array<double, 3>>> angle0_;
+  std::vector<Point3> centres_;
+  std::vector<std::size_t> tri_offsets_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> tri_refs_;  // (surface, triangle)
+  std::vector<std::uint8_t> movable_;
+  std::vector<std::uint8_t> moved_;                       // moved by this stage
+  double inv_w1_ = 1;
+  std::vector<double> inv_s1_;
+  struct Candidate {
+    Point3 p;
+    double front;       // its ball's smallest capped score
+    double distortion;  // ball_distortion there
+    bool raises;        // leximin above the current ball's
+  };
+  std::vector<double> cur_, try_, cur_in_order_;
+  std::vector<Point3> pts_;
+  std::vector<Candidate> cands_;
+};
+
+void check_input(const TetMesh& mesh, const TetMesh& model, const MeshTopology& topo,
+                 const std::vector<ConstrainedSurface>& surfaces, const QualityOptimizationOptions& opt) {
+  const std::size_t nv = mesh.points.size();
+  if (model.tets != mesh.tets || model.points.size() != nv)
+    throw std::invalid_argument("optimize_quality: the mesh and the model differ in tets or vertex count");
+  if (topo.num_vertices() != nv || topo.num_tets() != mesh.tets.size())
+    throw std::invalid_argument("optimize_quality: the topology is not the mesh's (sizes differ)");
+  if (opt.surface_of.size() != nv) throw std::invalid_argument("optimize_quality: surface_of must have one entry per vertex");
+  if (!opt.fixed.empty() && opt.fixed.size() != nv)
+    throw std::invalid_argument("optimize_quality: fixed must be empty or have one entry per vertex");
+  if (!(opt.volume_share_floor > 0 && opt.shape_floor > 0 && opt.area_share_floor > 0 && opt.angle_floor > 0 &&
+        opt.goal >= 1))
+    throw std::invalid_argument("optimize_quality: the floors must be positive and the goal at least 1");
+  for (const std::int32_t s : opt.surface_of)
+    if (s < -1 || s >= static_cast<std::int32_t>(surfaces.size()))
+      throw std::invalid_argument("optimize_quality: surface_of holds " + std::to_string(s) + ", expected -1 to " +
+                                  std::to_string(static_cast<long long>(surfaces.size()) - 1));
+  for (std::size_t s = 0; s < surfaces.size(); ++s) {
+    if (!surfaces[s].target || !surfaces[s].target->star_centre())
+      throw std::invalid_argument("optimize_quality: surface " + std::to_string(s) +
+                                  " has no target with a star centre (the exact foldover test needs one)");
+    for (const Triangle& t : surfaces[s].triangles)
+      for (const std::int32_t v : t) {
+        if (v < 0 || static_cast<std::size_t>(v) >= nv)
+          throw std::invalid_argument("optimize_quality: surface " + std::to_string(s) + " has vertex " +
+                                      std::to_string(v) + " out of range");
+        if (opt.surface_of[v] < 0 && (opt.fixed.empty() || !opt.fixed[v]))
+          throw std::invalid_argument("optimize_quality: vertex " + std::to_string(v) + " of surface " +
+                                      std::to_string(s) + " is neither constrained nor fixed");
+      }
+  }
+  double w = 0;
+  for (const Tet& k : model.tets)
+    w += signed_volume_approx(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]);
+  if (!(w > 0)) throw std::invalid_argument("optimize_quality: the model's volume is not positive");
+  if (!exact_census(mesh).all_positive())
+    throw std::invalid_argument("optimize_quality: the mesh has non-positive tets (v9 starts from a certified map)");
+}
+
+}  // namespace
+
+QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, const MeshTopology& topo,
+                                           const std::vector<ConstrainedSurface>& surfaces,
+                                           const QualityOptimizationOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_input(mesh, model, topo, surfaces, opt);
+  Optimizer o(mesh, model, topo, surfaces, opt);
+  QualityOptimizationReport rep;
+  std::vector<std::uint8_t> below_before;
+  rep.before = o.scores(&below_before);
+  rep.converged = rep.before.tets_below_goal == 0 && rep.before.triangles_below_goal == 0;
+  while (!rep.converged && !rep.budget_exhausted) {
+    if (rep.passes == opt.max_passes) {
+      rep.budget_exhausted = true;
+      break;
+    }
+    ++rep.passes;
+    o.refresh_totals();
+    std::size_t moves = 0;
+    for (const std::int32_t v : o.work()) {
+      if (rep.visits == opt.max_visits) {
+        rep.budget_exhausted = true;
+        break;
+      }
+      ++rep.visits;
+      moves += o.visit(v, false, rep) == 2;
+    }
+    o.refresh_totals();
+    const QualityScores q = o.scores();
+    if (opt.progress)
+      opt.progress({rep.passes, rep.visits, moves, q.tets_below_floor + q.triangles_below_floor,
+                    q.tets_below_goal + q.triangles_below_goal, std::min(q.min_tet_score, q.min_triangle_score)});
+    rep.converged = moves == 0 || (q.tets_below_goal == 0 && q.triangles_below_goal == 0);
+  }
+  // Polish: where v9 moved, lower the distortion without lowering a capped
+  // score, for polish_sweeps sweeps and then while Table 1's figures are
+  // below the targets (up to max_polish_sweeps).
+  const std::vector<std::int32_t> region = o.moved_region();
+  const auto below_targets = [&] {
+    if (!(opt.min_r_angle > 0) && !(opt.min_r_vol > 0)) return false;
+    const VolumeDistortion d = volume_distortion(model, mesh);
+    rep.r_angle = d.r_angle;
+    rep.r_vol = d.r_vol;
+    return d.r_angle < opt.min_r_angle || d.r_vol < opt.min_r_vol;
+  };
+  bool low = below_targets();
+  for (std::size_t sweep = 0; rep.visits < opt.max_visits; ++sweep) {
+    if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !low)) break;
+    o.refresh_totals();
+    const std::size_t f0 = rep.free_moves + rep.surface_moves;
+    for (const std::int32_t v : region) {
+      if (rep.visits == opt.max_visits) {
+        rep.budget_exhausted = true;
+        break;
+      }
+      ++rep.visits;
+      o.visit(v, true, rep);
+    }
+    const std::size_t moves = rep.free_moves + rep.surface_moves - f0;
+    rep.polish_moves += moves;
+    ++rep.polish_sweeps;
+    low = below_targets();
+    if (opt.progress) {
+      o.refresh_totals();
+      const QualityScores q = o.scores();
+      opt.progress({rep.passes + sweep + 1, rep.visits, moves, q.tets_below_floor + q.triangles_below_floor,
+                    q.tets_below_goal + q.triangles_below_goal, std::min(q.min_tet_score, q.min_triangle_score)});
+    }
+    if (moves == 0) break;
+  }
+  rep.below_figure_targets = low;
+  o.refresh_totals();
+  std::vector<std::uint8_t> below_after;
+  rep.after = o.scores(&below_after);
+  for (std::size_t t = 0; t < below_before.size(); ++t)
+    if (below_before[t] && !below_after[t]) rep.raised_tets.push_back(static_cast<std::int32_t>(t));
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace vsdm

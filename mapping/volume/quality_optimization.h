@@ -1,0 +1,134 @@
+#pragma once
+// Step v9 (not in the paper; issue 13, docs/quality.md): raise the worst
+// elements of a certified map. After v8 every tet is positive, but some are
+// near-flat: positive only in binary64, flipped by a float32 export, useless
+// for a finite-element solve. This stage is a local max-min optimisation of
+// the elements' quality against the model's:
+//
+//   tet t        score(t) = min( rho(t) / volume_share_floor,
+//                                (eta'(t) / eta(t)) / shape_floor )
+//                rho the volume-share ratio, eta the mean ratio
+//                (mapping/metrics/tet_quality.h), eta' mapped, eta model;
+//   triangle f   score(f) = min( area-share ratio / area_share_floor,
+//   of a target               smallest corner-angle ratio / angle_floor )
+//   surface
+//
+// so an element meets the floors exactly when its score is at least 1. In
+// passes, each vertex of an element scoring below `goal` (worst first) moves
+// to the best of a few trial positions when that raises the scores of its
+// ball (its tets, and its surface triangles when it is constrained),
+// compared by leximin over the scores capped at `goal`: the smallest never
+// falls, so neither does the mesh's. Of the trials that raise them, those
+// gaining at least half the best gain of the smallest score compete on the
+// distortion of the ball as Table 1 counts it (a smooth count of its tets
+// over r_angle's and r_vol's thresholds), the least distortion winning; a
+// trial of equal scores and less distortion is taken too. Then polish
+// sweeps where the stage moved lower that distortion, with no element
+// falling below the smaller of its score and half way from the floors to
+// the goal (so none crosses the floors downwards).
+//
+//   free vertex         trials: the centroid of its link, the kernel
+//                       centroid (kernel/link/kernel_polytope.h), the apex
+//                       of a regular tet on the face opposite it in its worst
+//                       tet, and points on the way to each;
+//   constrained vertex  (OMS on the OTS, IMS on its ITS): the same points
+//                       projected onto its target, the projection of the
+//                       mean of its surface neighbours, and steps along the
+//                       target in eight tangent directions; it slides along
+//                       its target inside its kernel, like Correction method
+//                       2 (mapping/volume/surface_correction.h).
+//
+// A trial is accepted only when, by exact predicates (binary64 proposes, the
+// exact layer decides), every tet of the ball is strictly positive, and for
+// a constrained vertex every surface triangle around it stays strictly
+// positive about its target's star centre (the foldover test of
+// mapping/surface/fold_test.h) and the point is within on_target_tolerance
+// x size of the target. So a certified map stays certified move by move:
+// positivity is kept exactly, the surface maps stay fold-free, and OMS and
+// IMS vertices stay on their targets. Fixed vertices and vertices on the
+// surfaces of two targets never move. Connectivity never changes.
+//
+// Work budget: at most max_passes passes and max_visits vertex visits; the
+// stage reports when the budget ran out, and always hands on a valid state
+// (every accepted move is complete).
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "kernel/mesh/tet_mesh.h"
+#include "kernel/mesh/topology.h"
+#include "mapping/volume/surface_correction.h"
+
+namespace vsdm {
+
+struct QualityOptimizationOptions {
+  double volume_share_floor = 0.01;  ///< issue 13: no tet below 1/100 of its share in the model
+  double shape_floor = 0.1;          ///< mean ratio at least this share of the model tet's
+  double area_share_floor = 0.01;    ///< no surface triangle below 1/100 of its area share
+  double angle_floor = 0.05;         ///< no corner angle below this share of the model's
+  /// Elements scoring below this are worked on (2: twice the floors, room
+  /// for rounding and for the float32 export).
+  double goal = 2.0;
+  /// One entry per vertex: the index of the ConstrainedSurface the vertex
+  /// lies on, or -1 for a free vertex (as SurfaceCorrectionOptions).
+  std::vector<std::int32_t> surface_of;
+  std::vector<std::uint8_t> fixed;   ///< empty, or one entry per vertex: non-zero never moves
+  std::size_t max_passes = 12;
+  /// Then sweeps over the vertices v9 moved and their link vertices, each
+  /// move lowering the ball's distortion without lowering a capped score:
+  /// polish_sweeps of them, and more (up to max_polish_sweeps in all) while
+  /// r_angle or r_vol (mapping/metrics/volume_distortion.h, against the
+  /// model) is below min_r_angle / min_r_vol (0: no target). The pipeline
+  /// sets the targets to v8's figures, so that v9 does not lower Table 1.
+  std::size_t polish_sweeps = 2;
+  std::size_t max_polish_sweeps = 12;
+  double min_r_angle = 0, min_r_vol = 0;
+  std::size_t max_visits = 2000000;  ///< vertex visits in all (the work budget)
+  double on_target_tolerance = 1e-12;  ///< times target.size()
+  struct Progress {
+    std::size_t pass = 0, visits = 0, moves = 0;
+    std::size_t below_floor = 0, below_goal = 0;  ///< elements (tets and triangles)
+    double min_score = 0;
+  };
+  std::function<void(const Progress&)> progress;  ///< after every pass
+};
+
+/// The worst elements of a state, by score.
+struct QualityScores {
+  double min_tet_score = 0, min_triangle_score = 0;
+  std::int32_t worst_tet = -1;
+  std::size_t tets_below_floor = 0, tets_below_goal = 0;        ///< score < 1, score < goal
+  std::size_t triangles_below_floor = 0, triangles_below_goal = 0;
+};
+
+struct QualityOptimizationReport {
+  QualityScores before, after;
+  std::size_t passes = 0, visits = 0;
+  std::size_t free_moves = 0, surface_moves = 0;  ///< all moves (max-min and polish)
+  std::size_t polish_moves = 0;                   ///< of which in the polish sweeps
+  std::size_t polish_sweeps = 0;                  ///< sweeps run
+  /// r_angle and r_vol after the polish (computed when there are targets),
+  /// and whether they are still below the targets.
+  double r_angle = 0, r_vol = 0;
+  bool below_figure_targets = false;
+  std::size_t refused_sign = 0;       ///< best trials refused: a tet of the ball would not be positive (exact)
+  std::size_t refused_fold = 0;       ///< ... a surface triangle would fold (exact)
+  std::size_t refused_off_target = 0; ///< ... farther than the tolerance from the target
+  bool converged = false;             ///< a pass moved nothing, or nothing was below the goal
+  bool budget_exhausted = false;      ///< max_passes or max_visits ran out first
+  /// Tets below the floor before and at or above it after (what was raised).
+  std::vector<std::int32_t> raised_tets;
+  double seconds = 0;
+};
+
+/// Runs v9 in place on `mesh` (every tet strictly positive, same tets as
+/// `model`; topo its topology). `surfaces` as for correct_with_surfaces
+/// (sphere and ellipsoid targets). std::invalid_argument for mismatched
+/// sizes, out-of-range surface indices, a free vertex on a surface triangle,
+/// an unsupported target, or a mesh that is not all positive.
+QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, const MeshTopology& topo,
+                                           const std::vector<ConstrainedSurface>& surfaces,
+                                           const QualityOptimizationOptions& options);
+
+}  // namespace vsdm

@@ -1,0 +1,185 @@
+// mapping/volume/quality_optimization.h: v9 raises crushed tets and
+// triangles above the floors while keeping what the certificate needs,
+// checked by independent oracles: GMP rational orientation of every tet and
+// of every boundary triangle about the centre, long-double distances to the
+// sphere, the figures of mapping/metrics/tet_quality.h, bit-identity of
+// fixed vertices.
+#include "mapping/volume/quality_optimization.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <catch2/catch.hpp>
+
+#include "kernel/exact/census.h"
+#include "kernel/mesh/topology.h"
+#include "mapping/metrics/tet_quality.h"
+#include "mapping/rng.h"
+#include "tests/support/ball_mesh.h"
+#include "tests/support/exact_oracle.h"
+
+using vsdm::Point3;
+using vsdm::TetMesh;
+using vsdm::test::BallMesh;
+
+namespace {
+
+bool ball_positive(const TetMesh& m, const vsdm::MeshTopology& topo, std::int32_t v) {
+  for (const std::int32_t t : topo.one_ball(v)) {
+    const vsdm::Tet& k = m.tets[t];
+    if (vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) !=
+        vsdm::Sign::Positive)
+      return false;
+  }
+  return true;
+}
+
+// Moves v from x towards y (then through f(p), e.g. a projection) as far as
+// the exact oracle allows, by bisection on the share of the way: the ball
+// ends barely positive (and, with `fold_ok`, no boundary triangle folds).
+template <class F, class Ok>
+void crush(TetMesh& m, const vsdm::MeshTopology& topo, std::int32_t v, const Point3& y, F f, Ok ok) {
+  const Point3 x = m.points[v];
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    m.points[v] = f(Point3{x[0] + mid * (y[0] - x[0]), x[1] + mid * (y[1] - x[1]), x[2] + mid * (y[2] - x[2])});
+    (ball_positive(m, topo, v) && ok() ? lo : hi) = mid;
+  }
+  m.points[v] = f(Point3{x[0] + lo * (y[0] - x[0]), x[1] + lo * (y[1] - x[1]), x[2] + lo * (y[2] - x[2])});
+}
+
+// score = min(rho / 0.01, (eta' / eta) / 0.1) of every tet, from the metrics.
+double min_tet_score(const TetMesh& model, const TetMesh& mapped) {
+  const std::vector<double> rho = vsdm::volume_share_ratios(model, mapped);
+  const std::vector<double> q1 = vsdm::mean_ratios(mapped), q0 = vsdm::mean_ratios(model);
+  double s = INFINITY;
+  for (std::size_t t = 0; t < rho.size(); ++t) s = std::min(s, std::min(rho[t] / 0.01, q1[t] / q0[t] / 0.1));
+  return s;
+}
+
+double min_area_share(const TetMesh& model, const TetMesh& mapped, const std::vector<vsdm::Triangle>& tris) {
+  const vsdm::TriangleRatios r = vsdm::triangle_ratios(model.points, mapped.points, tris);
+  return *std::min_element(r.area_share.begin(), r.area_share.end());
+}
+
+struct Crushed {
+  BallMesh model, mapped;
+  vsdm::MeshTopology topo;
+};
+
+// A ball whose mapped copy has crushed tets around a few interior vertices
+// and crushed boundary triangles around a few boundary vertices.
+Crushed crushed_ball(const vsdm::SphereTarget& s, int n, std::uint64_t seed) {
+  Crushed c;
+  c.model = vsdm::test::sphere_ball(n, s);
+  c.mapped = c.model;
+  c.topo = vsdm::MeshTopology::build(c.model.mesh);
+  TetMesh& m = c.mapped.mesh;
+  vsdm::Rng rng(seed);
+  const Point3 centre = s.centre();
+  for (int k = 0; k < 12; ++k) {
+    const auto v = static_cast<std::int32_t>(rng.below(m.points.size()));
+    const std::vector<std::int32_t> link = vsdm::link_vertices(m, c.topo, v);
+    const Point3 y = m.points[link[rng.below(link.size())]];
+    if (c.model.surface_of[v] < 0) {
+      crush(m, c.topo, v, y, [](const Point3& p) { return p; }, [] { return true; });
+    } else {
+      crush(m, c.topo, v, y, [&](const Point3& p) { return s.project(p); },
+            [&] { return vsdm::test::oracle_folded_count(m.points, c.model.boundary, centre) == 0; });
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("v9 raises crushed tets and triangles above the floors and keeps the certificate's conditions",
+          "[quality_optimization]") {
+  const vsdm::SphereTarget s({0.3, -0.2, 0.1}, 2.0);
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    Crushed c = crushed_ball(s, 6, seed);
+    TetMesh& m = c.mapped.mesh;
+    REQUIRE(vsdm::exact_census(m).all_positive());
+    const double before = min_tet_score(c.model.mesh, m);
+    REQUIRE(before < 1e-3);  // some tet really is crushed
+    std::vector<vsdm::ConstrainedSurface> surfaces{{&s, c.model.boundary}};
+    vsdm::QualityOptimizationOptions o;
+    o.surface_of = c.model.surface_of;
+    const vsdm::QualityOptimizationReport r = vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o);
+    INFO("seed " << seed << ": " << r.before.tets_below_floor << " -> " << r.after.tets_below_floor);
+    // Certificate conditions, by independent oracles.
+    for (const vsdm::Tet& k : m.tets)
+      CHECK(vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) ==
+            vsdm::Sign::Positive);
+    CHECK(vsdm::test::oracle_folded_count(m.points, c.model.boundary, s.centre()) == 0);
+    for (std::size_t v = 0; v < m.points.size(); ++v)
+      if (c.model.surface_of[v] == 0) CHECK(vsdm::test::sphere_distance(s, m.points[v]) <= 1e-12L * 2);
+    // The floors are met, by the metrics' own figures.
+    const double after = min_tet_score(c.model.mesh, m);
+    CHECK(after >= 1.0);
+    CHECK(after > before);
+    CHECK(min_area_share(c.model.mesh, m, c.model.boundary) >= 0.01);
+    CHECK(r.after.tets_below_floor == 0);
+    CHECK(r.after.triangles_below_floor == 0);
+    CHECK(r.before.tets_below_floor > 0);
+    CHECK(r.raised_tets.size() == r.before.tets_below_floor);
+    CHECK(r.surface_moves > 0);
+    CHECK(r.free_moves > 0);
+    CHECK(r.after.min_tet_score == Approx(after).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("v9: fixed vertices stay bit-identical, the budget is kept, and the smallest score never falls",
+          "[quality_optimization]") {
+  const vsdm::SphereTarget s({0, 0, 0}, 1.0);
+  Crushed c = crushed_ball(s, 5, 7);
+  std::vector<vsdm::ConstrainedSurface> surfaces{{&s, c.model.boundary}};
+  vsdm::QualityOptimizationOptions o;
+  o.surface_of = c.model.surface_of;
+  // Every boundary vertex fixed: only free vertices may move.
+  o.fixed.assign(c.mapped.mesh.points.size(), 0);
+  for (std::size_t v = 0; v < o.fixed.size(); ++v) o.fixed[v] = c.model.surface_of[v] == 0;
+  TetMesh m = c.mapped.mesh;
+  const double before = min_tet_score(c.model.mesh, m);
+  vsdm::QualityOptimizationReport r = vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o);
+  for (std::size_t v = 0; v < m.points.size(); ++v)
+    if (o.fixed[v]) CHECK(std::memcmp(&m.points[v], &c.mapped.mesh.points[v], sizeof(Point3)) == 0);
+  CHECK(r.surface_moves == 0);
+  CHECK(min_tet_score(c.model.mesh, m) >= before);
+  // A budget of three visits: stops early, says so, leaves a valid state.
+  o.fixed.clear();
+  o.max_visits = 3;
+  o.polish_sweeps = 0;
+  m = c.mapped.mesh;
+  r = vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o);
+  CHECK(r.visits == 3);
+  CHECK(r.budget_exhausted);
+  CHECK(vsdm::exact_census(m).all_positive());
+  CHECK(min_tet_score(c.model.mesh, m) >= before);
+}
+
+TEST_CASE("v9 refuses bad input", "[quality_optimization]") {
+  const vsdm::SphereTarget s({0, 0, 0}, 1.0);
+  Crushed c = crushed_ball(s, 3, 1);
+  std::vector<vsdm::ConstrainedSurface> surfaces{{&s, c.model.boundary}};
+  vsdm::QualityOptimizationOptions o;
+  o.surface_of = c.model.surface_of;
+  TetMesh m = c.mapped.mesh;
+  vsdm::QualityOptimizationOptions short_of = o;
+  short_of.surface_of.pop_back();
+  CHECK_THROWS_AS(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, short_of), std::invalid_argument);
+  vsdm::QualityOptimizationOptions free_on_surface = o;
+  free_on_surface.surface_of.assign(m.points.size(), -1);
+  CHECK_THROWS_AS(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, free_on_surface), std::invalid_argument);
+  std::swap(m.tets[0][0], m.tets[0][1]);
+  CHECK_THROWS_AS(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o), std::invalid_argument);
+  m = c.mapped.mesh;
+  std::int32_t inner = -1;
+  for (std::size_t v = 0; v < m.points.size(); ++v)
+    if (c.model.surface_of[v] < 0) inner = static_cast<std::int32_t>(v);
+  REQUIRE(inner >= 0);
+  m.points[inner] = {5, 5, 5};  // inverts its ball
+  CHECK_THROWS_AS(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o), std::invalid_argument);
+}
