@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "kernel/exact/orientation.h"
-#include "mapping/metrics/surface_distortion.h"
 
 namespace vsdm {
 namespace {
@@ -68,6 +67,17 @@ TriangleRatios triangle_ratios(const std::vector<Point3>& model, const std::vect
     r.angle[f] = m;
   }
   return r;
+}
+
+double triangle_floor_ratio(const FaceShape& model, double model_total, const FaceShape& mapped, double mapped_total,
+                            double area_floor, double angle_floor) {
+  double m = INFINITY;
+  if (area_floor > 0 && model.area > 0 && model_total > 0 && mapped_total > 0)
+    m = (mapped.area / mapped_total) / (model.area / model_total) / area_floor;
+  if (angle_floor > 0)
+    for (int i = 0; i < 3; ++i)
+      if (model.angle[i] > 0) m = std::min(m, mapped.angle[i] / model.angle[i] / angle_floor);
+  return m;
 }
 
 }  // namespace vsdm

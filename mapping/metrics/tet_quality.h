@@ -23,6 +23,7 @@
 
 #include "kernel/mesh/tet_mesh.h"
 #include "kernel/mesh/topology.h"
+#include "mapping/metrics/surface_distortion.h"
 
 namespace vsdm {
 
@@ -45,5 +46,13 @@ struct TriangleRatios {
 };
 TriangleRatios triangle_ratios(const std::vector<Point3>& model, const std::vector<Point3>& mapped,
                                const std::vector<Triangle>& triangles);
+
+/// The floor of the surface stages (issue 13) for one triangle:
+/// min(area-share ratio / area_floor, smallest corner-angle ratio /
+/// angle_floor), from its model and mapped shapes and the total areas of
+/// the model's and the mapped surface; at least 1 when the triangle is above
+/// the floor. A floor of 0 is not checked (infinity when neither is).
+double triangle_floor_ratio(const FaceShape& model, double model_total, const FaceShape& mapped, double mapped_total,
+                            double area_floor, double angle_floor);
 
 }  // namespace vsdm

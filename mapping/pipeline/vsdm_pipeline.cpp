@@ -132,6 +132,48 @@ class ConstrainedTets {
   std::vector<std::vector<std::int32_t>> ball_;
 };
 
+// The surface floor of issue 13 as Correction method 2's validator: a slide
+// never takes a surface triangle around the vertex below the floor nor
+// makes one below it worse (m4's rule, mapping/surface/msdm.h). The mapped
+// totals are those of the state it was made on (a slide changes them by
+// one ring's worth).
+class SurfaceFloor {
+ public:
+  SurfaceFloor(const TetMesh& model, const TetMesh& mapped, const std::vector<ConstrainedSurface>& surfaces,
+               const AngleAreaOptions& floor)
+      : surfaces_(surfaces), area_floor_(floor.area_floor), angle_floor_(floor.angle_floor), refs_(mapped.points.size()) {
+    for (std::size_t s = 0; s < surfaces.size(); ++s) {
+      shape0_.push_back(face_shapes(model.points, surfaces[s].triangles));
+      const double total = total_area(shape0_.back());
+      for (FaceShape& f : shape0_.back()) f.area /= total;
+      total1_.push_back(total_area(face_shapes(mapped.points, surfaces[s].triangles)));
+      for (std::size_t f = 0; f < surfaces[s].triangles.size(); ++f)
+        for (const std::int32_t v : surfaces[s].triangles[f]) refs_[v].push_back({s, f});
+    }
+  }
+
+  bool accepts(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
+    return ring(v, p, x) >= 1.0 || ring(v, x[v], x) < 1.0;
+  }
+
+ private:
+  double ring(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
+    double m = 1.0;
+    for (const auto& [s, f] : refs_[v]) {
+      const Triangle& t = surfaces_[s].triangles[f];
+      const FaceShape now = face_shape(t[0] == v ? p : x[t[0]], t[1] == v ? p : x[t[1]], t[2] == v ? p : x[t[2]]);
+      m = std::min(m, triangle_floor_ratio(shape0_[s][f], 1.0, now, total1_[s], area_floor_, angle_floor_));
+    }
+    return m;
+  }
+
+  const std::vector<ConstrainedSurface>& surfaces_;
+  double area_floor_, angle_floor_;
+  std::vector<std::vector<FaceShape>> shape0_;  // per surface: model shapes, areas as shares
+  std::vector<double> total1_;                  // per surface: mapped area
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> refs_;  // per vertex: (surface, triangle)
+};
+
 class Pipeline {
  public:
   Pipeline(const TetMesh& model, const VolumeTargetSpec& spec, const VsdmOptions& options)
@@ -336,6 +378,8 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
     }
   so.budget = opt_.correction_budget;
   const double budget = static_cast<double>(so.budget.work);
+  const SurfaceFloor floor(aligned_, r_.mapped, surfaces, opt_.msdm.m4);
+  so.validator = [&](std::int32_t v, const Point3& p, const std::vector<Point3>& x) { return floor.accepts(v, p, x); };
   so.progress = [&](const SurfaceCorrectionProgress& p) {
     std::string text = "round " + std::to_string(p.round) + (p.in_round ? (p.method1 ? " (method 1)" : " (method 2)") : "") +
                        ": " + std::to_string(p.non_positive) + " non-positive";

@@ -16,12 +16,20 @@
 //       exact test for star-shaped targets) and that the validator accepts.
 //   ends when a sweep at the smallest step moves nothing, or max_sweeps.
 //
+// The floor (issue 13): f(p) = min(area share ratio / area_floor, smallest
+// corner-angle ratio / angle_floor) of a triangle, >= 1 above the floor.
+// With m = min over R_v of min(f, 1): a trial is refused when its m is below
+// the current one (no triangle pushed under the floor, none under it made
+// worse); when the current m < 1, v is repaired instead: the trial with the
+// largest m above the current one wins (E_s is not asked).
+//
 // Only the faces of R_v change when v moves, and every face is in the 1-ring
 // of its three corners, so E(y) - E(x_v) is a third of the change of E_s.
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
+#include "mapping/metrics/tet_quality.h"
 #include "mapping/surface/msdm_stages.h"
 
 namespace vsdm {
@@ -51,6 +59,19 @@ void optimize_angle_area(const SurfaceMapProblem& problem, std::vector<Point3>& 
     return e;
   };
 
+  // The ring's worst floor ratio, capped at 1 (see above).
+  auto ring_floor = [&](std::int32_t v, const Point3& y, double aw1) {
+    if (!(opt.area_floor > 0) && !(opt.angle_floor > 0)) return 1.0;
+    double m = 1.0;
+    for (const std::int32_t f : problem.rings.faces(v)) {
+      const Triangle& t = problem.triangles[f];
+      const FaceShape s =
+          face_shape(t[0] == v ? y : x[t[0]], t[1] == v ? y : x[t[1]], t[2] == v ? y : x[t[2]]);
+      m = std::min(m, triangle_floor_ratio(problem.original[f], aw0, s, aw1, opt.area_floor, opt.angle_floor));
+    }
+    return m;
+  };
+
   double tau = opt.step_start;
   report.converged = false;
   std::size_t sweep = 0;
@@ -76,15 +97,28 @@ void optimize_angle_area(const SurfaceMapProblem& problem, std::vector<Point3>& 
         trials.push_back(problem.target.project(
             {xv[0] + tau * (g[0] - xv[0]), xv[1] + tau * (g[1] - xv[1]), xv[2] + tau * (g[2] - xv[2])}));
       }
+      // Below the floor: rank by the ring's worst floor ratio (largest
+      // first); else by E_s, the floor as a constraint.
+      const double m0 = ring_floor(v, xv, aw1);
+      const bool repair = m0 < 1.0;
       ranked.clear();
       for (std::size_t i = 0; i < trials.size(); ++i) {
         if (trials[i] == xv) continue;
+        if (repair) {
+          const double m = ring_floor(v, trials[i], aw1);
+          if (m > m0 * (1 + 1e-9)) ranked.push_back({-m, i});
+          continue;
+        }
         const double e = local_energy(v, trials[i], aw1);
         if (e < e0 - 1e-12 * e0) ranked.push_back({e, i});
       }
       std::sort(ranked.begin(), ranked.end());
       for (const auto& r : ranked) {
         const Point3& y = trials[r.second];
+        if (!repair && ring_floor(v, y, aw1) < m0) {
+          ++report.refused_floor;
+          continue;
+        }
         if (problem.ring_folds(v, y, x)) {
           ++report.refused_fold;
           continue;
@@ -95,6 +129,7 @@ void optimize_angle_area(const SurfaceMapProblem& problem, std::vector<Point3>& 
         }
         x[v] = y;
         ++moved;
+        report.floor_moves += repair;
         break;
       }
     }

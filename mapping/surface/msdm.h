@@ -130,6 +130,15 @@ struct AngleAreaOptions {
   double step_start = 0.35;
   double step_decay = 0.7;
   double step_min = 0.02;
+  /// The floor next to the foldover test (issue 13): a triangle's area share
+  /// (its share of the mapped area over its share of the model's) at least
+  /// area_floor, and each corner angle at least angle_floor times the
+  /// model's. A move never takes a triangle of the 1-ring below the floor
+  /// nor makes one below it worse; a vertex on a triangle below it takes the
+  /// trial that raises its ring's worst triangle most (max-min), whatever
+  /// E_s says. 0 turns a floor off.
+  double area_floor = 0.01;
+  double angle_floor = 0.05;
 };
 
 /// What one stage did and the state it left, measured in one place.
@@ -141,6 +150,8 @@ struct StageReport {
   std::size_t moves = 0;            ///< vertex moves applied
   std::size_t refused_fold = 0;     ///< moves refused by the foldover test
   std::size_t refused_validator = 0;///< moves refused by the caller's validator
+  std::size_t refused_floor = 0;    ///< m4: moves refused by the area and angle floor
+  std::size_t floor_moves = 0;      ///< m4: moves that raised a triangle below the floor
   bool converged = true;            ///< the stage reached its goal
   std::vector<std::string> notes;
   FoldCensus folds;                 ///< of the state after the stage

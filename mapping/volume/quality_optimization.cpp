@@ -59,14 +59,10 @@ class Optimizer {
     std::vector<std::size_t> count(mesh.points.size() + 1, 0);
     for (std::size_t si = 0; si < s.size(); ++si) {
       centres_.push_back(*s[si].target->star_centre());
-      const std::vector<FaceShape> f = face_shapes(model.points, s[si].triangles);
-      const double total = total_area(f);
-      area0_.emplace_back();
-      angle0_.emplace_back();
-      for (const FaceShape& x : f) {
-        area0_.back().push_back(x.area / total);
-        angle0_.back().push_back(x.angle);
-      }
+      // Model shapes with areas as shares of the model surface's.
+      shape0_.push_back(face_shapes(model.points, s[si].triangles));
+      const double total = total_area(shape0_.back());
+      for (FaceShape& x : shape0_.back()) x.area /= total;
       for (const Triangle& t : s[si].triangles)
         for (const std::int32_t v : t) ++count[v + 1];
     }
@@ -109,11 +105,8 @@ class Optimizer {
 
   double triangle_score(std::int32_t s, std::int32_t f) const {
     const Triangle& t = surfaces_[s].triangles[f];
-    const FaceShape x = face_shape(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]]);
-    const double alpha = x.area * inv_s1_[s] / area0_[s][f];
-    double beta = INFINITY;
-    for (int i = 0; i < 3; ++i) beta = std::min(beta, angle0_[s][f][i] > 0 ? x.angle[i] / angle0_[s][f][i] : 1.0);
-    return std::min(alpha / opt_.area_share_floor, beta / opt_.angle_floor);
+    return triangle_floor_ratio(shape0_[s][f], 1.0, face_shape(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]]),
+                                1.0 / inv_s1_[s], opt_.area_share_floor, opt_.angle_floor);
   }
 
   // The scores of v's ball (its tets, then its surface triangles when v is
@@ -443,8 +436,7 @@ class Optimizer {
   const std::vector<ConstrainedSurface>& surfaces_;
   const QualityOptimizationOptions& opt_;
   std::vector<double> share0_, eta0_;                     // per tet: model volume share, mean ratio
-  std::vector<std::vector<double>> area0_;                // per surface, per triangle: model area share
-  std::vector<std::vector<std::array<double, 3>>> angle0_;
+  std::vector<std::vector<FaceShape>> shape0_;            // per surface, per triangle: model angles, area share
   std::vector<Point3> centres_;
   std::vector<std::size_t> tri_offsets_;
   std::vector<std::pair<std::int32_t, std::int32_t>> tri_refs_;  // (surface, triangle)

@@ -17,15 +17,16 @@
 // passes, each vertex of an element scoring below `goal` (worst first) moves
 // to the best of a few trial positions when that raises the scores of its
 // ball (its tets, and its surface triangles when it is constrained),
-// compared by leximin over the scores capped at `goal`: the smallest never
-// falls, so neither does the mesh's. Of the trials that raise them, those
+// compared by leximin over the scores capped at `goal`: in these passes the
+// smallest never falls, so neither does the mesh's. Of the trials that raise them, those
 // gaining at least half the best gain of the smallest score compete on the
 // distortion of the ball as Table 1 counts it (a smooth count of its tets
 // over r_angle's and r_vol's thresholds), the least distortion winning; a
 // trial of equal scores and less distortion is taken too. Then polish
 // sweeps where the stage moved lower that distortion, with no element
 // falling below the smaller of its score and half way from the floors to
-// the goal (so none crosses the floors downwards).
+// the goal (so none crosses the floors downwards, and the mesh's smallest
+// score ends at least at the smaller of its value before v9 and that keep).
 //
 //   free vertex         trials: the centroid of its link, the kernel
 //                       centroid (kernel/link/kernel_polytope.h), the apex
