@@ -55,6 +55,12 @@ vsdm_add_fuzzer(fuzz_surface_io vsdm_io)
 vsdm_add_fuzzer(fuzz_json vsdm_io)
 # The surface predicates (ray crossings, radial-bijection certificate) against GMP rationals.
 vsdm_add_fuzzer(fuzz_surface_predicates vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# The inversion margin against GMP rationals (soundness, the non-positive
+# case, scale invariance), and the float32 census against MPFR's rounding
+# and GMP's signs (issue 13).
+find_library(MPFR_LIBRARY mpfr REQUIRED)
+vsdm_add_fuzzer(fuzz_inversion_margin vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+vsdm_add_fuzzer(fuzz_float32_census vsdm_kernel ${GMPXX_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
 # The target-volume description of vsdm map (cli/target_input.cpp).
 vsdm_add_fuzzer(fuzz_target_volume vsdm_mapping vsdm_io)
 target_sources(fuzz_target_volume PRIVATE ${PROJECT_SOURCE_DIR}/cli/target_input.cpp)
