@@ -11,6 +11,7 @@
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/certificate/map_certificate.h"
+#include "mapping/metrics/tet_quality.h"
 #include "kernel/repair/chords.h"
 #include "mapping/target/sphere_target.h"
 #include "mapping/pipeline/vsdm_pipeline.h"
@@ -85,7 +86,7 @@ TEST_CASE("vsdm pipeline keeps each step's contract on a cube with two structure
     CHECK(m.labels == model.labels);
   };
   const VsdmResult r = run_vsdm(model, spec, opt);
-  REQUIRE(names == std::vector<std::string>{"align", "v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8"});
+  REQUIRE(names == std::vector<std::string>{"align", "v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8", "v9"});
   const SphereTarget ots({0, 0, 0}, 1.0);
   auto stage = [&](const char* n) -> const TetMesh& {
     return after[std::find(names.begin(), names.end(), n) - names.begin()];
@@ -114,6 +115,28 @@ TEST_CASE("vsdm pipeline keeps each step's contract on a cube with two structure
     if (vc.cls[v] == VertexClass::Oms) CHECK(same_bits(stage("v4").points[v], stage("v3").points[v]));
     if (vc.cls[v] != VertexClass::Inner) CHECK(same_bits(stage("v8").points[v], stage("v7").points[v]));
   }
+  // v9: nothing non-positive, OMS and IMS still on their targets, the
+  // smallest tet score (rho / 0.01 and the mean ratio against the model
+  // tet's over 0.1, from the metrics) not below the smaller of its value
+  // after v8 and 1.5 (the polish's keep, half way from the floors to the
+  // goal), Table 1 not lower.
+  CHECK(bad_after("v9") == 0);
+  const auto min_score = [&](const TetMesh& m) {
+    const std::vector<double> rho = volume_share_ratios(model, m), q = mean_ratios(m), q0 = mean_ratios(model);
+    double s = INFINITY;
+    for (std::size_t t = 0; t < rho.size(); ++t) s = std::min({s, rho[t] / 0.01, q[t] / q0[t] / 0.1});
+    return s;
+  };
+  CHECK(min_score(stage("v9")) >= std::min(min_score(stage("v8")), 1.5));
+  for (std::size_t v = 0; v < model.points.size(); ++v)
+    if (vc.cls[v] == VertexClass::Oms) CHECK(ots.distance(stage("v9").points[v]) <= 1e-12);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const EllipsoidTarget e = make_ellipsoid_target(r.inner_targets[k]);
+    for (const Triangle& t : label_set_surface(model, topo, {k == 0 ? 12 : 51}))
+      for (const std::int32_t v : t) CHECK(e.distance(stage("v9").points[v]) <= 1e-12 * e.size());
+  }
+  CHECK(r.table.final_figures.r_angle >= r.table.after_v8.r_angle);
+  CHECK(r.table.final_figures.r_vol >= r.table.after_v8.r_vol);
   // The result: certified by the independent certificate, on target.
   REQUIRE(r.all_positive);
   std::vector<EllipsoidTarget> its;
