@@ -591,9 +591,11 @@ void Pipeline::v9() {
       for (const std::int32_t v : t) qo.surface_of[v] = static_cast<std::int32_t>(k + 1);
   }
   qo.progress = [&](const QualityOptimizationOptions::Progress& p) {
-    progress("v9", static_cast<double>(p.pass) / static_cast<double>(qo.max_passes),
-             "pass " + std::to_string(p.pass) + ": " + std::to_string(p.moves) + " moves, " +
-                 std::to_string(p.below_floor) + " elements below the floors, smallest score " + fmt(p.min_score));
+    const std::string what = (p.polish ? "polish sweep " : "pass ") + std::to_string(p.pass);
+    progress("v9", p.polish ? -1 : static_cast<double>(p.pass - (p.done ? 0 : 1)) / static_cast<double>(qo.max_passes),
+             what + (p.done ? ": " : " (running): ") + std::to_string(p.moves) + " moves, " +
+                 std::to_string(p.visits) + " visits; " + std::to_string(p.below_floor) +
+                 " elements below the floors, smallest score " + fmt(p.min_score));
   };
   const QualityOptimizationReport qr = optimize_quality(r_.mapped, aligned_, topo_, surfaces, qo);
   st.moves = qr.free_moves + qr.surface_moves;

@@ -506,6 +506,31 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
   std::vector<std::uint8_t> below_before;
   rep.before = o.scores(&below_before);
   rep.converged = rep.before.tets_below_goal == 0 && rep.before.triangles_below_goal == 0;
+  QualityScores last = rep.before;
+  // At the end of a pass or sweep (done): the scores now, and progress;
+  // within one: progress with the last scores.
+  const auto tick = [&](std::size_t pass, std::size_t moves, bool polish, bool done) {
+    if (done) {
+      o.refresh_totals();
+      last = o.scores();
+    }
+    if (opt.progress)
+      opt.progress({pass, rep.visits, moves, last.tets_below_floor + last.triangles_below_floor,
+                  last.tets_below_goal + last.triangles_below_goal, std::min(last.min_tet_score, last.min_triangle_score),
+                  polish, done});
+  };
+  // One visit within the budget; false when the budget ran out.
+  const auto visit = [&](std::int32_t v, bool polish, std::size_t pass, std::size_t& moves) {
+    if (rep.visits == opt.max_visits) {
+      rep.budget_exhausted = true;
+      return false;
+    }
+    ++rep.visits;
+    const int r = o.visit(v, polish, rep);
+    moves += polish ? r > 0 : r == 2;
+    if (rep.visits % 4096 == 0) tick(pass, moves, polish, false);
+    return true;
+  };
   while (!rep.converged && !rep.budget_exhausted) {
     if (rep.passes == opt.max_passes) {
       rep.budget_exhausted = true;
@@ -514,20 +539,10 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     ++rep.passes;
     o.refresh_totals();
     std::size_t moves = 0;
-    for (const std::int32_t v : o.work()) {
-      if (rep.visits == opt.max_visits) {
-        rep.budget_exhausted = true;
-        break;
-      }
-      ++rep.visits;
-      moves += o.visit(v, false, rep) == 2;
-    }
-    o.refresh_totals();
-    const QualityScores q = o.scores();
-    if (opt.progress)
-      opt.progress({rep.passes, rep.visits, moves, q.tets_below_floor + q.triangles_below_floor,
-                    q.tets_below_goal + q.triangles_below_goal, std::min(q.min_tet_score, q.min_triangle_score)});
-    rep.converged = moves == 0 || (q.tets_below_goal == 0 && q.triangles_below_goal == 0);
+    for (const std::int32_t v : o.work())
+      if (!visit(v, false, rep.passes, moves)) break;
+    tick(rep.passes, moves, false, true);
+    rep.converged = moves == 0 || (last.tets_below_goal == 0 && last.triangles_below_goal == 0);
   }
   // Polish: where v9 moved, lower the distortion without lowering a capped
   // score, for polish_sweeps sweeps and then while Table 1's figures are
@@ -544,25 +559,13 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
   for (std::size_t sweep = 0; rep.visits < opt.max_visits; ++sweep) {
     if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !low)) break;
     o.refresh_totals();
-    const std::size_t f0 = rep.free_moves + rep.surface_moves;
-    for (const std::int32_t v : region) {
-      if (rep.visits == opt.max_visits) {
-        rep.budget_exhausted = true;
-        break;
-      }
-      ++rep.visits;
-      o.visit(v, true, rep);
-    }
-    const std::size_t moves = rep.free_moves + rep.surface_moves - f0;
+    std::size_t moves = 0;
+    for (const std::int32_t v : region)
+      if (!visit(v, true, rep.passes + sweep + 1, moves)) break;
     rep.polish_moves += moves;
     ++rep.polish_sweeps;
     low = below_targets();
-    if (opt.progress) {
-      o.refresh_totals();
-      const QualityScores q = o.scores();
-      opt.progress({rep.passes + sweep + 1, rep.visits, moves, q.tets_below_floor + q.triangles_below_floor,
-                    q.tets_below_goal + q.triangles_below_goal, std::min(q.min_tet_score, q.min_triangle_score)});
-    }
+    tick(rep.passes + sweep + 1, moves, true, true);
     if (moves == 0) break;
   }
   rep.below_figure_targets = low;

@@ -88,11 +88,17 @@ struct QualityOptimizationOptions {
   std::size_t max_visits = 2000000;  ///< vertex visits in all (the work budget)
   double on_target_tolerance = 1e-12;  ///< times target.size()
   struct Progress {
-    std::size_t pass = 0, visits = 0, moves = 0;
-    std::size_t below_floor = 0, below_goal = 0;  ///< elements (tets and triangles)
+    std::size_t pass = 0, visits = 0, moves = 0;  ///< moves: in this pass so far
+    /// Elements (tets and triangles) below the floors and the goal, and the
+    /// smallest score: after the pass (during it, those of the last pass).
+    std::size_t below_floor = 0, below_goal = 0;
     double min_score = 0;
+    bool polish = false;  ///< a polish sweep (else a max-min pass)
+    bool done = false;    ///< the pass or sweep is complete
   };
-  std::function<void(const Progress&)> progress;  ///< after every pass
+  /// After every pass and sweep, and every 4096 visits within one (so that
+  /// a long pass is never silent).
+  std::function<void(const Progress&)> progress;
 };
 
 /// The worst elements of a state, by score.
