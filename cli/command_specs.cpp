@@ -24,6 +24,9 @@ std::vector<CommandSpec> make_specs() {
         kInner,
         {"require-ball", nullptr, "exit 3 when the mesh cannot be mapped to a ball (components, cavities, genus, "
                                   "structures not strictly inside)"},
+        {"quality", nullptr, "add the quality figures: mean ratios, inversion margins, the float32 census "
+                             "(docs/quality.md)"},
+        {"model", "M", "with --quality: MESH is a map of M (the same tets); adds volume and area shares against M"},
         kMaxIds,
         kQuiet}},
       {"convert", "IN OUT [options]", "convert a tet mesh between formats",
@@ -108,7 +111,7 @@ std::vector<CommandSpec> make_specs() {
         {"m4-sweeps", "N", "m4 sweeps (default 12)"},
         kMaxIds,
         kQuiet}},
-      {"map", "MODEL --target T -o OUT [options]", "vSDM (steps v1-v8): map a labelled tet mesh onto a ball with ellipsoids",
+      {"map", "MODEL --target T -o OUT [options]", "vSDM (steps v1-v8, then v9 raises the worst tets): map a labelled tet mesh onto a ball with ellipsoids",
        "Maps MODEL's outer surface onto the outer target and each inner structure onto its own, the tets along; "
        "writes OUT (same vertices, tets and labels), reads it back and certifies it: zero inverted tets by exact "
        "predicates.",
@@ -123,6 +126,9 @@ std::vector<CommandSpec> make_specs() {
         {"sweeps", "N", "sweeps of the v4 and v8 preserving maps (default 12)"},
         {"inner-margin", "M", "relative clearance between automatic inner targets (default 0.05)"},
         {"inner-attempts", "N", "v5-v7 attempts with other mSDM seeds when v7 leaves non-positive tets (default 3)"},
+        {"quality-passes", "N", "passes of v9, the max-min quality optimisation after v8; 0: no v9 (default 12)"},
+        {"quality-goal", "G", "v9 works on the tets and surface triangles whose score (figure over floor) is below G "
+                              "(default 2)"},
         kMaxIds,
         kQuiet}},
   };

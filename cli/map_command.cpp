@@ -21,6 +21,7 @@
 #include "io/common/parse_error.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/certificate/map_certificate.h"
+#include "mapping/metrics/map_quality.h"
 #include "mapping/pipeline/vsdm_pipeline.h"
 #include "vsdm_version.h"
 
@@ -100,6 +101,9 @@ int run_map(const Args& args) {
   opt.inner_margin = o.double_value("inner-margin", opt.inner_margin, 0.0, 0.5);
   opt.inner_attempts = static_cast<std::size_t>(
       o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
+  opt.quality_passes = static_cast<std::size_t>(
+      o.int_value("quality-passes", static_cast<std::int64_t>(opt.quality_passes), 0, 100000));
+  opt.quality_goal = o.double_value("quality-goal", opt.quality_goal, 1.0, 1000.0);
   const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const bool quiet = o.flag("quiet");
   StageProgress progress(quiet);
@@ -171,9 +175,16 @@ int run_map(const Args& args) {
     return kInternal;
   }
 
+  // Quality of the file read back against the model (docs/quality.md).
+  std::vector<SurfaceInput> surfaces{{"OMS", topo.boundary_triangles()}};
+  for (std::size_t k = 0; k < structures.size(); ++k)
+    surfaces.push_back({"IMS " + std::to_string(k + 1), structures[k].triangles});
+  if (run.same_connectivity) run.quality = map_quality(model, written, surfaces, QualityFloors{}, 10);
+
   if (vtu_path) {
+    run.vtu_path = *vtu_path;
     try {
-      write_mesh(*vtu_path, written, map_fields(result));
+      write_mesh(*vtu_path, written, map_fields(result, run.quality));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "vsdm map: %s\n", e.what());
       return kOutputError;

@@ -27,6 +27,8 @@ add_executable(test_kernel
   kernel/generate/cube_mesh.cpp
   kernel/exact/orientation.cpp
   kernel/exact/census.cpp
+  kernel/exact/inversion_margin.cpp
+  kernel/exact/float32_census.cpp
   kernel/link/link_kernel.cpp
   kernel/link/exact_lp.cpp
   kernel/link/kernel_polytope.cpp
@@ -82,8 +84,12 @@ add_executable(test_mapping
   mapping/volume/correction.cpp
   mapping/volume/surface_correction.cpp
   mapping/volume/preserving_map.cpp
+  mapping/volume/quality_optimization.cpp
   mapping/metrics/volume_distortion.cpp
   mapping/metrics/surface_distance.cpp
+  mapping/metrics/distribution.cpp
+  mapping/metrics/tet_quality.cpp
+  mapping/metrics/map_quality.cpp
   mapping/certificate/surface_certificate.cpp
   mapping/certificate/map_certificate.cpp
   mapping/pipeline/vsdm_pipeline.cpp
@@ -98,6 +104,7 @@ add_executable(test_cli
   cli/command_specs.cpp
   cli/map.cpp
   cli/mesh_image.cpp
+  cli/quality.cpp
 )
 target_link_libraries(test_cli PRIVATE vsdm_test_main vsdm_io ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_compile_definitions(test_cli PRIVATE VSDM_EXE="$<TARGET_FILE:vsdm>")

@@ -9,7 +9,10 @@
 #include "kernel/exact/orientation.h"
 #include "kernel/mesh/topology.h"
 #include "kernel/mesh/validation.h"
+#include "mapping/metrics/tet_quality.h"
+#include "mapping/certificate/map_certificate.h"
 #include "mapping/volume/preserving_map.h"
+#include "mapping/volume/quality_optimization.h"
 #include "mapping/volume/relaxation.h"
 #include "mapping/target/sphere_target.h"
 #include "mapping/volume/surface_correction.h"
@@ -129,6 +132,48 @@ class ConstrainedTets {
   std::vector<std::vector<std::int32_t>> ball_;
 };
 
+// The surface floor of issue 13 as Correction method 2's validator: a slide
+// never takes a surface triangle around the vertex below the floor nor
+// makes one below it worse (m4's rule, mapping/surface/msdm.h). The mapped
+// totals are those of the state it was made on (a slide changes them by
+// one ring's worth).
+class SurfaceFloor {
+ public:
+  SurfaceFloor(const TetMesh& model, const TetMesh& mapped, const std::vector<ConstrainedSurface>& surfaces,
+               const AngleAreaOptions& floor)
+      : surfaces_(surfaces), area_floor_(floor.area_floor), angle_floor_(floor.angle_floor), refs_(mapped.points.size()) {
+    for (std::size_t s = 0; s < surfaces.size(); ++s) {
+      shape0_.push_back(face_shapes(model.points, surfaces[s].triangles));
+      const double total = total_area(shape0_.back());
+      for (FaceShape& f : shape0_.back()) f.area /= total;
+      total1_.push_back(total_area(face_shapes(mapped.points, surfaces[s].triangles)));
+      for (std::size_t f = 0; f < surfaces[s].triangles.size(); ++f)
+        for (const std::int32_t v : surfaces[s].triangles[f]) refs_[v].push_back({s, f});
+    }
+  }
+
+  bool accepts(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
+    return ring(v, p, x) >= 1.0 || ring(v, x[v], x) < 1.0;
+  }
+
+ private:
+  double ring(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
+    double m = 1.0;
+    for (const auto& [s, f] : refs_[v]) {
+      const Triangle& t = surfaces_[s].triangles[f];
+      const FaceShape now = face_shape(t[0] == v ? p : x[t[0]], t[1] == v ? p : x[t[1]], t[2] == v ? p : x[t[2]]);
+      m = std::min(m, triangle_floor_ratio(shape0_[s][f], 1.0, now, total1_[s], area_floor_, angle_floor_));
+    }
+    return m;
+  }
+
+  const std::vector<ConstrainedSurface>& surfaces_;
+  double area_floor_, angle_floor_;
+  std::vector<std::vector<FaceShape>> shape0_;  // per surface: model shapes, areas as shares
+  std::vector<double> total1_;                  // per surface: mapped area
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> refs_;  // per vertex: (surface, triangle)
+};
+
 class Pipeline {
  public:
   Pipeline(const TetMesh& model, const VolumeTargetSpec& spec, const VsdmOptions& options)
@@ -151,6 +196,8 @@ class Pipeline {
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void v5(std::size_t attempt);
   void inner_steps();
+  void v9();
+  bool certifies_in_memory();
   void table();
 
   const TetMesh& model_;
@@ -214,6 +261,10 @@ void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
     for (std::size_t k = 0; k < inner_.size(); ++k)
       st.ims_folds.push_back(FoldTest(inner_[k]).census(r_.mapped.points, ims_tris_[k]));
   st.constrained_non_positive = ConstrainedTets(r_.mapped, topo_, constrained_).non_positive();
+  const std::vector<double> q = mean_ratios(r_.mapped), rho = volume_share_ratios(aligned_, r_.mapped);
+  st.min_mean_ratio = q.empty() ? 0.0 : *std::min_element(q.begin(), q.end());
+  st.min_volume_share = rho.empty() ? 0.0 : *std::min_element(rho.begin(), rho.end());
+  st.volume_share_below_floor = static_cast<std::size_t>(std::count_if(rho.begin(), rho.end(), [](double x) { return x < 0.01; }));
   progress(st.name, 1.0,
            std::to_string(st.census.zero + st.census.negative) + " non-positive tets, " + fmt(st.seconds) + " s");
   if (opt_.on_stage) opt_.on_stage(st, r_.mapped);
@@ -327,6 +378,8 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
     }
   so.budget = opt_.correction_budget;
   const double budget = static_cast<double>(so.budget.work);
+  const SurfaceFloor floor(aligned_, r_.mapped, surfaces, opt_.msdm.m4);
+  so.validator = [&](std::int32_t v, const Point3& p, const std::vector<Point3>& x) { return floor.accepts(v, p, x); };
   so.progress = [&](const SurfaceCorrectionProgress& p) {
     std::string text = "round " + std::to_string(p.round) + (p.in_round ? (p.method1 ? " (method 1)" : " (method 2)") : "") +
                        ": " + std::to_string(p.non_positive) + " non-positive";
@@ -507,6 +560,68 @@ void Pipeline::inner_steps() {
   stage_done(st, t0);
 }
 
+// The map's certificate on the positions in memory (the file's is the
+// caller's; shortest round-trip writing makes them the same doubles).
+bool Pipeline::certifies_in_memory() {
+  std::vector<InnerStructure> structures;
+  for (std::size_t k = 0; k < inner_.size(); ++k) structures.push_back({spec_.inner[k].labels, ims_tris_[k], &inner_[k]});
+  return certify_volume_map(r_.mapped, topo_, *outer_, structures).certified();
+}
+
+void Pipeline::v9() {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = "v9";
+  st.title = "max-min quality optimisation, OMS and IMS along their targets (issue 13)";
+  const std::vector<Point3> before = r_.mapped.points;
+  const bool certified_before = certifies_in_memory();
+  std::vector<ConstrainedSurface> surfaces;
+  surfaces.push_back({outer_.get(), oms_tris_});
+  QualityOptimizationOptions qo;
+  qo.goal = opt_.quality_goal;
+  qo.max_passes = opt_.quality_passes;
+  qo.min_r_angle = r_.table.after_v8.r_angle;
+  qo.min_r_vol = r_.table.after_v8.r_vol;
+  qo.surface_of.assign(r_.mapped.points.size(), -1);
+  for (std::size_t v = 0; v < oms_.size(); ++v)
+    if (oms_[v]) qo.surface_of[v] = 0;
+  for (std::size_t k = 0; k < inner_.size(); ++k) {
+    surfaces.push_back({&inner_[k], ims_tris_[k]});
+    for (const Triangle& t : ims_tris_[k])
+      for (const std::int32_t v : t) qo.surface_of[v] = static_cast<std::int32_t>(k + 1);
+  }
+  qo.progress = [&](const QualityOptimizationOptions::Progress& p) {
+    const std::string what = (p.polish ? "polish sweep " : "pass ") + std::to_string(p.pass);
+    progress("v9", p.polish ? -1 : static_cast<double>(p.pass - (p.done ? 0 : 1)) / static_cast<double>(qo.max_passes),
+             what + (p.done ? ": " : " (running): ") + std::to_string(p.moves) + " moves, " +
+                 std::to_string(p.visits) + " visits; " + std::to_string(p.below_floor) +
+                 " elements below the floors, smallest score " + fmt(p.min_score));
+  };
+  const QualityOptimizationReport qr = optimize_quality(r_.mapped, aligned_, topo_, surfaces, qo);
+  st.moves = qr.free_moves + qr.surface_moves;
+  st.notes.push_back(std::to_string(qr.passes) + " passes, " + std::to_string(qr.visits) + " visits, " +
+                     std::to_string(qr.free_moves) + " free and " + std::to_string(qr.surface_moves) +
+                     " surface moves (best trials refused: " + std::to_string(qr.refused_sign) + " by the exact sign, " +
+                     std::to_string(qr.refused_fold) + " by the fold test, " + std::to_string(qr.refused_off_target) +
+                     " off target)" + (qr.budget_exhausted ? "; the work budget ran out" : "") + "; " +
+                     std::to_string(qr.polish_sweeps) + " polish sweeps, " + std::to_string(qr.polish_moves) + " moves" +
+                     (qr.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""));
+  st.notes.push_back("smallest tet score " + fmt(qr.before.min_tet_score) + " -> " + fmt(qr.after.min_tet_score) +
+                     ", triangle score " + fmt(qr.before.min_triangle_score) + " -> " + fmt(qr.after.min_triangle_score) +
+                     " (1 = at the floors); below the floors: " + std::to_string(qr.before.tets_below_floor) + " -> " +
+                     std::to_string(qr.after.tets_below_floor) + " tets, " +
+                     std::to_string(qr.before.triangles_below_floor) + " -> " +
+                     std::to_string(qr.after.triangles_below_floor) + " triangles; " +
+                     std::to_string(qr.raised_tets.size()) + " tets raised above them");
+  // Every move kept the certificate's conditions; the whole certificate
+  // is checked again all the same, and v9 is undone if it cost it.
+  if (certified_before && !certifies_in_memory()) {
+    r_.mapped.points = before;
+    st.notes.push_back("undone: the map certified before v9 and not after it (a bug; please report it)");
+  }
+  stage_done(st, t0);
+}
+
 void Pipeline::table() {
   const VsdmStage& last = r_.stages.back();
   r_.table.inverted = last.census.zero + last.census.negative;
@@ -548,6 +663,11 @@ VsdmResult Pipeline::run() {
   preserve("v4", oms_);
   if (!spec_.inner.empty()) inner_steps();
   preserve("v8", constrained_);
+  r_.table.final_figures = r_.table.after_v8;
+  if (opt_.quality_passes > 0 && r_.stages.back().census.all_positive()) {
+    v9();
+    r_.table.final_figures = volume_distortion(aligned_, r_.mapped);
+  }
   table();
   r_.all_positive = r_.stages.back().census.all_positive();
   if (!r_.all_positive) {
