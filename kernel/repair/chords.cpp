@@ -1,6 +1,7 @@
 #include "kernel/repair/chords.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <unordered_set>
 
 #include "kernel/exact/orientation.h"
@@ -21,6 +22,38 @@ bool in_set(const std::vector<std::int32_t>& labels, std::int32_t l) {
   return std::find(labels.begin(), labels.end(), l) != labels.end();
 }
 
+std::uint64_t face_key(std::array<std::int32_t, 3> f, std::size_t nv) {
+  std::sort(f.begin(), f.end());
+  return (static_cast<std::uint64_t>(f[0]) * nv + static_cast<std::uint64_t>(f[1])) * nv +
+         static_cast<std::uint64_t>(f[2]);
+}
+
+// Which constrained surfaces each vertex lies on: bit 0 the outer boundary
+// (when asked for), bit k + 1 structure k. And the edges and faces of every
+// surface, which are never chords or split faces.
+struct SurfaceMarks {
+  std::vector<std::uint64_t> on;
+  std::unordered_set<std::uint64_t> edges, faces;
+  std::vector<std::vector<Triangle>> structure_surfaces;
+
+  SurfaceMarks(const TetMesh& mesh, const MeshTopology& topo, const std::vector<std::vector<std::int32_t>>& structures,
+               bool boundary)
+      : on(mesh.points.size(), 0) {
+    if (structures.size() > 63) throw std::invalid_argument("find_chords: more than 63 structures");
+    const std::size_t nv = mesh.points.size();
+    const auto add = [&](const Triangle& t, std::uint64_t bit) {
+      for (int i = 0; i < 3; ++i) edges.insert(edge_key(t[i], t[(i + 1) % 3]));
+      faces.insert(face_key(t, nv));
+      for (const std::int32_t v : t) on[v] |= bit;
+    };
+    for (const Triangle& t : topo.boundary_triangles()) add(t, boundary ? 1 : 0);
+    for (std::size_t k = 0; k < structures.size(); ++k) {
+      structure_surfaces.push_back(label_set_surface(mesh, topo, structures[k]));
+      for (const Triangle& t : structure_surfaces.back()) add(t, std::uint64_t{2} << k);
+    }
+  }
+};
+
 }  // namespace
 
 std::size_t Chords::total_outer() const {
@@ -36,7 +69,7 @@ std::size_t Chords::total_inner() const {
 }
 
 Chords find_chords(const TetMesh& mesh, const MeshTopology& topo,
-                   const std::vector<std::vector<std::int32_t>>& structures) {
+                   const std::vector<std::vector<std::int32_t>>& structures, bool boundary) {
   Chords out;
   const std::size_t ns = structures.size();
   out.outer.resize(ns);
@@ -45,49 +78,57 @@ Chords find_chords(const TetMesh& mesh, const MeshTopology& topo,
   out.four_ims_inside.assign(ns, 0);
   // Edges of any structure's surface or of the boundary are never chords:
   // splitting one would split a surface triangle.
-  std::unordered_set<std::uint64_t> surface_edges;
-  const auto add_edges = [&](const Triangle& t) {
-    for (int i = 0; i < 3; ++i) surface_edges.insert(edge_key(t[i], t[(i + 1) % 3]));
-  };
-  for (const Triangle& t : topo.boundary_triangles()) add_edges(t);
-  std::vector<std::vector<Triangle>> surfaces(ns);
-  for (std::size_t k = 0; k < ns; ++k) {
-    surfaces[k] = label_set_surface(mesh, topo, structures[k]);
-    for (const Triangle& t : surfaces[k]) add_edges(t);
-  }
-  std::vector<std::uint8_t> on(mesh.points.size());
+  const SurfaceMarks marks(mesh, topo, structures, boundary);
   for (std::size_t k = 0; k < ns; ++k) {
     const std::vector<std::int32_t>& labels = structures[k];
-    std::fill(on.begin(), on.end(), 0);
-    for (const Triangle& t : surfaces[k])
-      for (const std::int32_t v : t) on[v] = 1;
+    const std::uint64_t bit = std::uint64_t{2} << k;
     std::unordered_set<std::uint64_t> seen;
     for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
       const bool inside = in_set(labels, mesh.labels[t]);
       const Tet& q = mesh.tets[t];
-      const bool four = on[q[0]] && on[q[1]] && on[q[2]] && on[q[3]];
+      const bool four = std::all_of(q.begin(), q.end(), [&](std::int32_t v) { return (marks.on[v] & bit) != 0; });
       (inside ? out.four_ims_inside : out.four_ims_outside)[k] += four;
       for (const auto& e : kEdges) {
         const std::int32_t a = q[e[0]], b = q[e[1]];
-        if (!on[a] || !on[b]) continue;
+        if (!(marks.on[a] & bit) || !(marks.on[b] & bit)) continue;
         const std::uint64_t key = edge_key(a, b);
         // Not a surface edge: then no face around it separates the
         // structure from the rest, so every tet around it is on this
         // tet's side, and no surface or boundary triangle holds it.
-        if (surface_edges.count(key) || !seen.insert(key).second) continue;
+        if (marks.edges.count(key) || !seen.insert(key).second) continue;
         (inside ? out.inner : out.outer)[k].push_back({std::min(a, b), std::max(a, b)});
       }
     }
     std::sort(out.outer[k].begin(), out.outer[k].end());
     std::sort(out.inner[k].begin(), out.inner[k].end());
   }
+  // The tets with no free vertex, and, with the boundary, its chords and
+  // the bridges: edges on no surface whose ends share no surface.
+  std::unordered_set<std::uint64_t> seen;
+  for (const Tet& q : mesh.tets) {
+    out.no_free_vertex += std::all_of(q.begin(), q.end(), [&](std::int32_t v) { return marks.on[v] != 0; });
+    if (!boundary) continue;
+    out.four_oms += std::all_of(q.begin(), q.end(), [&](std::int32_t v) { return (marks.on[v] & 1) != 0; });
+    for (const auto& e : kEdges) {
+      const std::int32_t a = q[e[0]], b = q[e[1]];
+      if (!marks.on[a] || !marks.on[b]) continue;
+      const std::uint64_t key = edge_key(a, b);
+      if (marks.edges.count(key) || !seen.insert(key).second) continue;
+      const std::uint64_t common = marks.on[a] & marks.on[b];
+      const Edge edge{std::min(a, b), std::max(a, b)};
+      if (common & 1) out.boundary.push_back(edge);
+      else if (!common) out.bridges.push_back(edge);
+    }
+  }
+  std::sort(out.boundary.begin(), out.boundary.end());
+  std::sort(out.bridges.begin(), out.bridges.end());
   return out;
 }
 
 namespace {
 
-// Splits of the simplex `simplex` (an edge or a face) at a new vertex,
-// over a mesh whose vertex -> tets lists are kept up to date.
+// Splits of a simplex (an edge, a face or a tet) at a new vertex, over a
+// mesh whose vertex -> tets lists are kept up to date.
 class Splitter {
  public:
   explicit Splitter(TetMesh& mesh) : mesh_(mesh), around_(mesh.points.size()) {
@@ -107,23 +148,55 @@ class Splitter {
     return out;
   }
 
-  /// Inserts p on the simplex: each tet around it becomes one tet per
-  /// simplex vertex, with that vertex replaced by the new one. Nothing
-  /// changes, and false is returned, when a new tet would not be strictly
-  /// positive (or no tet holds the simplex). tets_added counts the new ids.
-  bool split(const std::vector<std::int32_t>& simplex, const Point3& p, std::size_t& tets_added) {
+  /// Inserts the first acceptable point of `candidates` on the simplex:
+  /// each tet around it becomes one tet per simplex vertex, with that
+  /// vertex replaced by the new one. A point is acceptable when every new
+  /// tet is strictly positive and, if the tets around carry different
+  /// labels, each tet's parts keep its volume exactly: the point lies on
+  /// the plane of every part's face through the tet's other vertices (the
+  /// identity V(q) = sum over i of V(q with q_i moved to p) leaves the
+  /// terms of the vertices outside the simplex, each then exactly zero).
+  /// Nothing changes, and false is returned, when no candidate is
+  /// acceptable. tets_added counts the new ids.
+  bool split(const std::vector<std::int32_t>& simplex, const std::vector<Point3>& candidates, std::size_t& tets_added) {
     const std::vector<std::int32_t> tets = ring(simplex);
     if (tets.empty()) return false;
+    const bool one_label = std::all_of(tets.begin(), tets.end(),
+                                       [&](std::int32_t t) { return mesh_.labels[t] == mesh_.labels[tets[0]]; });
     const auto m = static_cast<std::int32_t>(mesh_.points.size());
-    const auto at = [&](std::int32_t v) -> const Point3& { return v == m ? p : mesh_.points[v]; };
     std::vector<Tet> parts;
-    for (const std::int32_t t : tets)
-      for (const std::int32_t s : simplex) {
-        Tet q = mesh_.tets[t];
+    for (const Point3& p : candidates) {
+      const auto at = [&](std::int32_t v) -> const Point3& { return v == m ? p : mesh_.points[v]; };
+      const auto sign_with = [&](Tet q, std::int32_t s) {
         std::replace(q.begin(), q.end(), s, m);
-        if (orientation(at(q[0]), at(q[1]), at(q[2]), at(q[3])) != Sign::Positive) return false;
-        parts.push_back(q);
+        return orientation(at(q[0]), at(q[1]), at(q[2]), at(q[3]));
+      };
+      parts.clear();
+      bool ok = true;
+      for (std::size_t i = 0; i < tets.size() && ok; ++i) {
+        const Tet& q = mesh_.tets[tets[i]];
+        for (const std::int32_t s : simplex) {
+          Tet part = q;
+          std::replace(part.begin(), part.end(), s, m);
+          ok = ok && sign_with(q, s) == Sign::Positive;
+          parts.push_back(part);
+        }
+        if (!one_label)
+          for (const std::int32_t x : q)
+            if (std::find(simplex.begin(), simplex.end(), x) == simplex.end()) ok = ok && sign_with(q, x) == Sign::Zero;
       }
+      if (ok) {
+        apply(simplex, tets, parts, p, tets_added);
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  void apply(const std::vector<std::int32_t>& simplex, const std::vector<std::int32_t>& tets,
+             const std::vector<Tet>& parts, const Point3& p, std::size_t& tets_added) {
+    const auto m = static_cast<std::int32_t>(mesh_.points.size());
     mesh_.points.push_back(p);
     around_.emplace_back();
     std::size_t i = 0;
@@ -141,19 +214,11 @@ class Splitter {
         ++tets_added;
       }
     }
-    return true;
   }
 
- private:
   TetMesh& mesh_;
   std::vector<std::vector<std::int32_t>> around_;
 };
-
-std::uint64_t face_key(std::array<std::int32_t, 3> f, std::size_t nv) {
-  std::sort(f.begin(), f.end());
-  return (static_cast<std::uint64_t>(f[0]) * nv + static_cast<std::uint64_t>(f[1])) * nv +
-         static_cast<std::uint64_t>(f[2]);
-}
 
 double area2_approx(const Point3& a, const Point3& b, const Point3& c) {
   const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
@@ -162,12 +227,46 @@ double area2_approx(const Point3& a, const Point3& b, const Point3& c) {
   return x * x + y * y + z * z;
 }
 
+// Points of an edge to split it at: the midpoint (first: what the meshers'
+// splits have always used), then the points at 1/4 and 3/4.
+std::vector<Point3> edge_candidates(const Point3& a, const Point3& b) {
+  std::vector<Point3> out;
+  out.push_back({0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])});
+  for (const double s : {0.25, 0.75}) out.push_back({a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])});
+  return out;
+}
+
+// Points of a simplex with weights w (summing to 1), rounded.
+Point3 combination(const TetMesh& mesh, const std::vector<std::int32_t>& simplex, const std::vector<double>& w) {
+  Point3 c{0, 0, 0};
+  for (std::size_t i = 0; i < simplex.size(); ++i)
+    for (int a = 0; a < 3; ++a) c[a] += w[i] * mesh.points[simplex[i]][a];
+  return c;
+}
+
+// A face: its centroid, then the points weighting one corner 1/2.
+std::vector<Point3> face_candidates(const TetMesh& mesh, const std::vector<std::int32_t>& f) {
+  std::vector<Point3> out;
+  Point3 c{0, 0, 0};
+  for (const std::int32_t v : f)
+    for (int a = 0; a < 3; ++a) c[a] += mesh.points[v][a];
+  for (int a = 0; a < 3; ++a) c[a] /= 3;
+  out.push_back(c);
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> w(3, 0.25);
+    w[i] = 0.5;
+    out.push_back(combination(mesh, f, w));
+  }
+  return out;
+}
+
 }  // namespace
 
 ChordSplitResult split_chords(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
-                              ChordSides sides) {
+                              const ChordSplitOptions& options) {
   ChordSplitResult r;
-  r.before = find_chords(mesh, MeshTopology::build(mesh), structures);
+  const bool both = options.sides == ChordSides::Both;
+  r.before = find_chords(mesh, MeshTopology::build(mesh), structures, options.boundary);
   Splitter splitter(mesh);
 
   // 1. Chords, at their midpoints. Where structures touch, one edge can be
@@ -180,66 +279,76 @@ ChordSplitResult split_chords(TetMesh& mesh, const std::vector<std::vector<std::
   };
   for (std::size_t k = 0; k < structures.size(); ++k) {
     add(r.before.outer[k]);
-    if (sides == ChordSides::Both) add(r.before.inner[k]);
+    if (both) add(r.before.inner[k]);
   }
+  add(r.before.boundary);
+  add(r.before.bridges);
   for (const auto& [a, b] : todo) {
-    const Point3& pa = mesh.points[a];
-    const Point3& pb = mesh.points[b];
-    const Point3 pm{0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])};
-    if (splitter.split({a, b}, pm, r.tets_added))
+    if (splitter.split({a, b}, edge_candidates(mesh.points[a], mesh.points[b]), r.tets_added))
       ++r.split;
     else
       r.refused.push_back({a, b});
   }
+  std::sort(r.refused.begin(), r.refused.end());
 
-  // 2. Tets still holding four IMS vertices of one structure: no chord, so
-  // every edge is a surface edge; one face at least is not a surface face
-  // (unless the structure is that one tet).
+  // 2. Tets still without a free vertex: no chord is left, so every edge
+  // is a surface edge; one face at least is not a surface face (unless the
+  // tet is a whole structure: then it is split at an inner point).
   const MeshTopology topo = MeshTopology::build(mesh);
   const std::size_t nv = mesh.points.size();
-  std::unordered_set<std::uint64_t> surface_faces;
-  for (const Triangle& t : topo.boundary_triangles()) surface_faces.insert(face_key(t, nv));
-  std::vector<std::vector<std::uint8_t>> on(structures.size(), std::vector<std::uint8_t>(nv, 0));
-  for (std::size_t k = 0; k < structures.size(); ++k)
-    for (const Triangle& t : label_set_surface(mesh, topo, structures[k])) {
-      surface_faces.insert(face_key(t, nv));
-      for (const std::int32_t v : t) on[k][v] = 1;
-    }
+  const SurfaceMarks marks(mesh, topo, structures, options.boundary);
   const std::size_t nt = mesh.tets.size();
-  for (std::size_t t = 0; t < nt; ++t)
-    for (std::size_t k = 0; k < structures.size(); ++k) {
-      const Tet q = mesh.tets[t];  // the current tet with this id
-      if (!std::all_of(q.begin(), q.end(),
-                       [&](std::int32_t v) { return v < static_cast<std::int32_t>(nv) && on[k][v]; }))
-        continue;
-      if (sides == ChordSides::Outer && in_set(structures[k], mesh.labels[t])) continue;
-      int best = -1;
-      double best_area = -1;
-      for (int i = 0; i < 4; ++i) {
-        const std::array<std::int32_t, 3> f{q[kFaceOpposite[i][0]], q[kFaceOpposite[i][1]], q[kFaceOpposite[i][2]]};
-        if (surface_faces.count(face_key(f, nv))) continue;
-        const double area = area2_approx(mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]]);
-        if (area > best_area) best = i, best_area = area;
+  const auto on = [&](std::int32_t v) { return v < static_cast<std::int32_t>(nv) ? marks.on[v] : 0; };
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Tet q = mesh.tets[t];  // the current tet with this id
+    // Without the boundary, a tet with four IMS vertices of one structure
+    // (outside it, with ChordSides::Outer), as vsdm mesh-image has always
+    // split them; with it, every tet with four constrained vertices (in no
+    // structure, with ChordSides::Outer).
+    bool wanted = false;
+    if (options.boundary) {
+      wanted = std::all_of(q.begin(), q.end(), [&](std::int32_t v) { return on(v) != 0; });
+      for (std::size_t k = 0; k < structures.size() && wanted && !both; ++k)
+        wanted = !in_set(structures[k], mesh.labels[t]);
+    } else {
+      for (std::size_t k = 0; k < structures.size() && !wanted; ++k) {
+        const std::uint64_t bit = std::uint64_t{2} << k;
+        wanted = std::all_of(q.begin(), q.end(), [&](std::int32_t v) { return (on(v) & bit) != 0; }) &&
+                 (both || !in_set(structures[k], mesh.labels[t]));
       }
-      bool done = false;
-      if (best >= 0) {
-        const std::vector<std::int32_t> f{q[kFaceOpposite[best][0]], q[kFaceOpposite[best][1]],
-                                          q[kFaceOpposite[best][2]]};
-        Point3 c{0, 0, 0};
-        for (const std::int32_t v : f)
-          for (int a = 0; a < 3; ++a) c[a] += mesh.points[v][a];
-        for (int a = 0; a < 3; ++a) c[a] /= 3;
-        done = splitter.split(f, c, r.tets_added);
-      }
-      if (done)
-        ++r.faces_split;
-      else
-        r.refused_tets.push_back(static_cast<std::int32_t>(t));
-      break;
     }
-  r.vertices_added = r.split + r.faces_split;
-  r.after = find_chords(mesh, MeshTopology::build(mesh), structures);
+    if (!wanted) continue;
+    std::vector<std::pair<double, int>> faces;
+    for (int i = 0; i < 4; ++i) {
+      const std::array<std::int32_t, 3> f{q[kFaceOpposite[i][0]], q[kFaceOpposite[i][1]], q[kFaceOpposite[i][2]]};
+      if (marks.faces.count(face_key(f, nv))) continue;
+      faces.push_back({-area2_approx(mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]]), i});
+    }
+    std::sort(faces.begin(), faces.end());
+    bool done = false;
+    for (const auto& [area, i] : faces) {
+      const std::vector<std::int32_t> f{q[kFaceOpposite[i][0]], q[kFaceOpposite[i][1]], q[kFaceOpposite[i][2]]};
+      if ((done = splitter.split(f, face_candidates(mesh, f), r.tets_added))) break;
+    }
+    if (done) {
+      ++r.faces_split;
+    } else {
+      const std::vector<std::int32_t> whole(q.begin(), q.end());
+      if ((done = splitter.split(whole, {combination(mesh, whole, {0.25, 0.25, 0.25, 0.25})}, r.tets_added)))
+        ++r.tets_split;
+    }
+    if (!done) r.refused_tets.push_back(static_cast<std::int32_t>(t));
+  }
+  r.vertices_added = r.split + r.faces_split + r.tets_split;
+  r.after = find_chords(mesh, MeshTopology::build(mesh), structures, options.boundary);
   return r;
+}
+
+ChordSplitResult split_chords(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
+                              ChordSides sides) {
+  ChordSplitOptions o;
+  o.sides = sides;
+  return split_chords(mesh, structures, o);
 }
 
 }  // namespace vsdm

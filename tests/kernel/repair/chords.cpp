@@ -2,6 +2,7 @@
 #include "kernel/repair/chords.h"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <map>
 #include <random>
@@ -13,30 +14,16 @@
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/exact/orientation.h"
 #include "kernel/mesh/validation.h"
+#include "tests/support/exact_oracle.h"
+#include "tests/support/labelled_cube.h"
 
 using vsdm::Chords;
 using vsdm::ChordSides;
 using vsdm::Edge;
 using vsdm::TetMesh;
+using vsdm::test::labelled_cube;
 
 namespace {
-
-// An n^3 Kuhn cube whose cells get the label cell_label(i, j, k).
-TetMesh labelled_cube(int n, const std::function<std::int32_t(int, int, int)>& cell_label) {
-  vsdm::CubeMeshOptions o;
-  o.n = n;
-  TetMesh m = vsdm::make_cube_mesh(o);
-  for (std::size_t t = 0; t < m.tets.size(); ++t) {
-    int c[3];
-    for (int a = 0; a < 3; ++a) {
-      double s = 0;
-      for (const std::int32_t v : m.tets[t]) s += m.points[v][a];
-      c[a] = static_cast<int>(std::floor(s / 4 * n));
-    }
-    m.labels[t] = cell_label(c[0], c[1], c[2]);
-  }
-  return m;
-}
 
 // The chords by brute force over vertex pairs, without topology: surfaces
 // from face counts, edges from the tets.
@@ -306,4 +293,187 @@ TEST_CASE("chords agree with a brute-force oracle, and splits keep every invaria
   CHECK(inner_seen > 0);
   CHECK(four_outside_seen > 0);
   CHECK(shared_seen > 0);  // and chords of both structures at once
+}
+
+namespace {
+
+// With the outer boundary, by brute force over the edges of the tets:
+// boundary chords, bridges, tets with four OMS vertices and tets with no
+// free vertex.
+struct OracleBoundary {
+  std::vector<Edge> boundary, bridges;
+  std::size_t four_oms = 0, no_free = 0;
+};
+
+OracleBoundary oracle_boundary(const TetMesh& m, const std::vector<std::vector<std::int32_t>>& structures) {
+  std::map<std::array<std::int32_t, 3>, std::vector<std::size_t>> faces;
+  for (std::size_t t = 0; t < m.tets.size(); ++t)
+    for (int i = 0; i < 4; ++i) {
+      std::array<std::int32_t, 3> f{};
+      int k = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != i) f[k++] = m.tets[t][j];
+      std::sort(f.begin(), f.end());
+      faces[f].push_back(t);
+    }
+  const auto in = [&](std::size_t s, std::size_t t) {
+    return std::count(structures[s].begin(), structures[s].end(), m.labels[t]) > 0;
+  };
+  // surfaces[v]: the surfaces of v (0 the boundary, s + 1 structure s).
+  std::map<std::int32_t, std::set<std::size_t>> surfaces;
+  std::set<Edge> surface_edges;
+  for (const auto& [f, ts] : faces) {
+    std::set<std::size_t> on;
+    if (ts.size() == 1) on.insert(0);
+    for (std::size_t s = 0; s < structures.size(); ++s)
+      if (ts.size() == 1 ? in(s, ts[0]) : in(s, ts[0]) != in(s, ts[1])) on.insert(s + 1);
+    if (on.empty()) continue;
+    for (const std::int32_t v : f) surfaces[v].insert(on.begin(), on.end());
+    surface_edges.insert({f[0], f[1]});
+    surface_edges.insert({f[0], f[2]});
+    surface_edges.insert({f[1], f[2]});
+  }
+  OracleBoundary o;
+  std::set<Edge> boundary, bridges;
+  for (const auto& q : m.tets) {
+    o.four_oms += std::all_of(q.begin(), q.end(), [&](std::int32_t v) { return surfaces[v].count(0) > 0; });
+    o.no_free += std::all_of(q.begin(), q.end(), [&](std::int32_t v) { return !surfaces[v].empty(); });
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const Edge e{std::min(q[i], q[j]), std::max(q[i], q[j])};
+        if (surface_edges.count(e) || surfaces[e[0]].empty() || surfaces[e[1]].empty()) continue;
+        std::vector<std::size_t> common;
+        std::set_intersection(surfaces[e[0]].begin(), surfaces[e[0]].end(), surfaces[e[1]].begin(),
+                              surfaces[e[1]].end(), std::back_inserter(common));
+        if (std::count(common.begin(), common.end(), 0)) boundary.insert(e);
+        else if (common.empty()) bridges.insert(e);
+      }
+  }
+  o.boundary.assign(boundary.begin(), boundary.end());
+  o.bridges.assign(bridges.begin(), bridges.end());
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("the outer boundary's chords: a brute-force count, and afterwards every tet has a free vertex", "[chords]") {
+  std::mt19937_64 rng(17);
+  std::size_t boundary_seen = 0, bridges_seen = 0, four_oms_seen = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    std::uniform_int_distribution<int> pick(0, 5);
+    std::map<std::array<int, 3>, std::int32_t> cells;
+    for (int i = 1; i < 4; ++i)
+      for (int j = 1; j < 4; ++j)
+        for (int k = 1; k < 4; ++k) {
+          const int x = pick(rng);
+          cells[{i, j, k}] = x < 2 ? 12 : x == 2 ? 51 : 1;
+        }
+    const int n = 2 + trial % 4;  // small cubes: structures one cell from the boundary
+    const TetMesh m = labelled_cube(n + 2, [&](int i, int j, int k) {
+      const auto it = cells.find({i, j, k});
+      return it == cells.end() || i > n || j > n || k > n ? 1 : it->second;
+    });
+    const std::vector<std::vector<std::int32_t>> structures{{12}, {51}};
+    const Chords c = vsdm::find_chords(m, vsdm::MeshTopology::build(m), structures, true);
+    const OracleBoundary o = oracle_boundary(m, structures);
+    CHECK(c.boundary == o.boundary);
+    CHECK(c.bridges == o.bridges);
+    CHECK(c.four_oms == o.four_oms);
+    CHECK(c.no_free_vertex == o.no_free);
+    boundary_seen += o.boundary.size();
+    bridges_seen += o.bridges.size();
+    four_oms_seen += o.four_oms;
+    // Without the boundary nothing of it is counted.
+    const Chords plain = vsdm::find_chords(m, vsdm::MeshTopology::build(m), structures);
+    CHECK(plain.boundary.empty());
+    CHECK(plain.bridges.empty());
+    CHECK(plain.four_oms == 0);
+    CHECK(plain.outer == c.outer);
+
+    TetMesh s = m;
+    vsdm::ChordSplitOptions opt;
+    opt.boundary = true;
+    const vsdm::ChordSplitResult r = vsdm::split_chords(s, structures, opt);
+    CHECK(r.refused.empty());
+    CHECK(r.refused_tets.empty());
+    CHECK(r.vertices_added == r.split + r.faces_split + r.tets_split);
+    CHECK(r.after.boundary.empty());
+    CHECK(r.after.bridges.empty());
+    CHECK(r.after.four_oms == 0);
+    CHECK(r.after.no_free_vertex == 0);
+    const OracleBoundary after = oracle_boundary(s, structures);
+    CHECK(after.no_free == 0);
+    // The invariant vSDM needs, by the pipeline's own vertex classes.
+    const vsdm::VertexClasses vc = vsdm::classify_vertices(s, vsdm::MeshTopology::build(s), structures);
+    for (const auto& q : s.tets)
+      CHECK(std::any_of(q.begin(), q.end(), [&](std::int32_t v) { return vc.cls[v] == vsdm::VertexClass::Inner; }));
+    CHECK(vsdm::exact_census(s).all_positive());
+    CHECK(std::equal(m.points.begin(), m.points.end(), s.points.begin()));
+    for (const auto& st : structures) CHECK(sorted_surface(s, st) == sorted_surface(m, st));
+    CHECK(sorted_surface(s, {1, 12, 51}) == sorted_surface(m, {1, 12, 51}));
+    for (const std::int32_t l : {1, 12, 51}) CHECK(label_volume(s, l) == Approx(label_volume(m, l)).epsilon(1e-12));
+  }
+  CHECK(boundary_seen > 0);
+  CHECK(bridges_seen > 0);
+  CHECK(four_oms_seen > 0);
+}
+
+TEST_CASE("a structure of one tet is split at its centroid: no face of it can be", "[chords]") {
+  TetMesh m = labelled_cube(3, [](int, int, int) { return 1; });
+  std::size_t middle = 0;
+  while (vsdm::test::cell_of(m, middle, 3) != std::array<int, 3>{1, 1, 1}) ++middle;
+  m.labels[middle] = 12;
+  TetMesh s = m;
+  vsdm::ChordSplitOptions opt;
+  opt.boundary = true;
+  const vsdm::ChordSplitResult r = vsdm::split_chords(s, {{12}}, opt);
+  CHECK(r.tets_split == 1);
+  CHECK(r.refused_tets.empty());
+  CHECK(r.after.no_free_vertex == 0);
+  CHECK(vsdm::exact_census(s).all_positive());
+  CHECK(sorted_surface(s, {12}) == sorted_surface(m, {12}));
+}
+
+TEST_CASE("around tets of two labels a split point must lie exactly on the simplex", "[chords]") {
+  // Outside labels 1 and 2 in a checkerboard, so that the rings of outer
+  // chords hold both; coordinates that do not halve exactly, so that
+  // rounded midpoints fall off their edges. Each label keeps its volume
+  // exactly (GMP), whether a split used another point or was refused.
+  std::mt19937_64 rng(23);
+  std::size_t mixed_rings = 0, split = 0, refused = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    std::uniform_int_distribution<int> pick(0, 9);
+    TetMesh m = labelled_cube(5, [&](int i, int j, int k) {
+      const bool inner = i > 0 && j > 0 && k > 0 && i < 4 && j < 4 && k < 4;
+      return inner && pick(rng) < 4 ? 12 : (i + j + k) % 2 ? 1 : 2;
+    });
+    for (auto& p : m.points)
+      for (double& x : p) x = x * 0.7310585786300049 + 0.1;
+    const std::vector<std::vector<std::int32_t>> structures{{12}};
+    const Chords c = vsdm::find_chords(m, vsdm::MeshTopology::build(m), structures);
+    for (const Edge& e : c.outer[0]) {
+      std::set<std::int32_t> labels;
+      for (std::size_t t = 0; t < m.tets.size(); ++t)
+        if (std::count(m.tets[t].begin(), m.tets[t].end(), e[0]) && std::count(m.tets[t].begin(), m.tets[t].end(), e[1]))
+          labels.insert(m.labels[t]);
+      mixed_rings += labels.size() > 1;
+    }
+    TetMesh s = m;
+    const vsdm::ChordSplitResult r = vsdm::split_chords(s, structures, ChordSides::Both);
+    split += r.split;
+    refused += r.refused.size();
+    const auto volumes = [](const TetMesh& x) {
+      std::map<std::int32_t, mpq_class> v;
+      for (std::size_t t = 0; t < x.tets.size(); ++t) {
+        const auto& q = x.tets[t];
+        v[x.labels[t]] += vsdm::test::rational_det(x.points[q[0]], x.points[q[1]], x.points[q[2]], x.points[q[3]]);
+      }
+      return v;
+    };
+    CHECK(volumes(s) == volumes(m));
+    CHECK(vsdm::exact_census(s).all_positive());
+  }
+  CHECK(mixed_rings > 0);
+  CHECK(split > 0);
+  CHECK(refused > 0);
 }
