@@ -17,9 +17,12 @@ add_library(vsdm_kernel
   link/kernel_polytope.cpp
   # generate/: Kuhn cube meshes (vsdm generate, tests, benchmarks)
   generate/cube_mesh.cpp
-  # repair/: vertex order, chords (connectivity vSDM needs)
+  # repair/: vertex order, chords, structure surfaces (vsdm prepare)
   repair/reorient.cpp
   repair/chords.cpp
+  repair/ball_growth.cpp
+  repair/vertex_cover.cpp
+  repair/structure_repair.cpp
 )
 target_include_directories(vsdm_kernel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_kernel PRIVATE CGAL::CGAL)

@@ -32,6 +32,9 @@ add_executable(test_kernel
   kernel/link/kernel_polytope.cpp
   kernel/repair/reorient.cpp
   kernel/repair/chords.cpp
+  kernel/repair/ball_growth.cpp
+  kernel/repair/vertex_cover.cpp
+  kernel/repair/structure_repair.cpp
 )
 target_link_libraries(test_kernel PRIVATE vsdm_test_main vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 catch_discover_tests(test_kernel EXTRA_ARGS --warn NoTests)

@@ -1,0 +1,130 @@
+#pragma once
+// Repairs of internal-structure surfaces by relabelling tets (vsdm prepare).
+//
+// vSDM maps each selected structure's surface (IMS) onto an ellipsoid
+// strictly inside the outer target (section 3, step v5), so each structure
+// must be one ball strictly inside the organ: its surface one closed
+// 2-manifold of genus 0, sharing no vertex with the outer boundary or with
+// another structure. Meshes made elsewhere break this in small ways
+// (DESIGN.md, hard cases): a putamen touching itself along an edge (an
+// edge of four surface triangles) or at a vertex, a one-tet island, a
+// small handle or tunnel, a structure touching the boundary or another
+// structure. The repair changes labels only (no vertex moves, no tet is
+// split): a tet leaves a structure (it takes the label of the tets outside
+// around it) or joins one (it takes the structure's label), in three
+// phases, each removing one class of defect for good:
+//
+// 1. Outer contact. A structure tet with a vertex on the outer boundary
+//    makes that vertex a surface vertex on the boundary, whatever else
+//    holds: every such tet leaves, and no fewer would do.
+// 2. Contact between structures A and B (a vertex in a tet of each): for
+//    every such pair of tets one must leave. The fewest by volume is a
+//    minimum-weight vertex cover of that bipartite graph, found exactly by
+//    a maximum flow (vertex_cover.h).
+// 3. Topology (pieces, pinches at an edge or a vertex, handles, cavities,
+//    tunnels). A ball is grown inside the structure from its deepest tet,
+//    deepest tets first (ball_growth.h): the region stays a ball, and the
+//    tets it cannot take form the *cut*. A ball of the outside is grown
+//    from the cone over the boundary into every other tet, farthest from
+//    the structure first: the tets it cannot take form the *fill* (tets of
+//    other structures, or touching the boundary or another structure,
+//    must be taken, else the fill is not used). Structure minus the cut
+//    and structure plus the fill are each a ball, provably; their pieces
+//    (clusters of tets sharing vertices) are then tried cheapest first,
+//    keeping each that lowers the count of defects (StructureFacts), and
+//    when that stalls a ball is grown again inside what it reached. Of the
+//    three results (cut, fill, mixed) the one that moves the least volume
+//    is kept.
+//
+// Each phase is re-checked by the facts below (the surface's components,
+// Euler characteristic and non-manifold edges and vertices, via
+// surface_topology.h), and the result must be valid for every structure.
+// Refused, with nothing changed, when a label's volume would change by more
+// than max_share (moved in plus moved out, over its volume before).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kernel/mesh/tet_mesh.h"
+#include "kernel/mesh/topology.h"
+
+namespace vsdm {
+
+/// What a structure looks like, as vSDM needs it.
+struct StructureFacts {
+  std::size_t tets = 0;
+  double volume = 0;                    ///< binary64 sum, information only
+  std::size_t tet_components = 0;       ///< connected through faces
+  std::size_t surface_components = 0;   ///< connected through vertices
+  std::int64_t euler = 0;               ///< of the whole surface
+  std::size_t nonmanifold_edges = 0;    ///< edges of the surface in 4+ of its triangles
+  std::size_t nonmanifold_vertices = 0; ///< surface vertices whose triangles form 2+ fans
+  std::size_t outer_contact = 0;        ///< its vertices on the outer boundary
+  std::size_t structure_contact = 0;    ///< its vertices in a tet of another structure
+  /// A count of defects, 0 for a ball strictly inside: non-manifold edges
+  /// and vertices, extra components, |2 - chi| of each surface component,
+  /// and contact vertices (huge for an empty structure).
+  std::size_t defects = 0;
+  /// One ball strictly inside, touching no other structure.
+  bool valid() const;
+};
+
+enum class RepairCause : std::int8_t {
+  OuterContact,      ///< phase 1: a structure tet with a vertex on the boundary
+  StructureContact,  ///< phase 2: one of two structures' tets sharing a vertex
+  Cut,               ///< phase 3: taken out of the structure
+  Fill,              ///< phase 3: added to the structure
+};
+
+const char* to_string(RepairCause c);
+
+struct RelabelledTet {
+  std::int32_t tet = -1;
+  std::int32_t old_label = 0, new_label = 0;
+  std::int32_t structure = -1;  ///< the structure (index) it left or joined
+  RepairCause cause = RepairCause::Cut;
+  double volume = 0;            ///< binary64, information only
+};
+
+struct LabelVolumeChange {
+  std::int32_t label = 0;
+  double before = 0, moved_out = 0, moved_in = 0, after = 0;  ///< binary64 sums
+  /// (moved_in + moved_out) / before: the share a budget bounds.
+  double share() const { return before > 0 ? (moved_in + moved_out) / before : 0.0; }
+};
+
+struct StructureRepairOptions {
+  /// The largest share of any label's volume that may be relabelled
+  /// (LabelVolumeChange::share). 0.01: one per cent.
+  double max_share = 0.01;
+  /// At most this many pieces of the cut and the fill are tried one by
+  /// one per structure (the cheapest); beyond, the pure cut or fill.
+  std::size_t max_pieces = 200;
+};
+
+struct StructureRepairResult {
+  std::vector<StructureFacts> before, after;  ///< per structure
+  std::vector<RelabelledTet> relabelled;      ///< ascending tet id (each tet at most once)
+  std::vector<LabelVolumeChange> volumes;     ///< labels whose tets changed, ascending
+  /// Per structure, one line: what phase 3 found and which result it kept.
+  std::vector<std::string> notes;
+  /// Empty when the labels were changed; otherwise why nothing was.
+  std::string refused;
+  bool applied() const { return refused.empty(); }
+};
+
+/// Facts of structure k (labels structures[k]) under the mesh's labels.
+StructureFacts structure_facts(const TetMesh& mesh, const MeshTopology& topo,
+                               const std::vector<std::vector<std::int32_t>>& structures, std::size_t k);
+
+/// Repairs every structure's surface by relabelling (the phases above) and
+/// writes the new labels into mesh.labels, unless refused. The mesh must be
+/// valid (validate_mesh) with positive tets, its boundary one sphere (else
+/// no fill is used); label sets disjoint (std::invalid_argument).
+/// Deterministic.
+StructureRepairResult repair_structures(TetMesh& mesh, const MeshTopology& topo,
+                                        const std::vector<std::vector<std::int32_t>>& structures,
+                                        const StructureRepairOptions& options);
+
+}  // namespace vsdm
