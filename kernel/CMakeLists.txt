@@ -23,6 +23,7 @@ add_library(vsdm_kernel
   repair/ball_growth.cpp
   repair/vertex_cover.cpp
   repair/structure_repair.cpp
+  repair/prepare.cpp
 )
 target_include_directories(vsdm_kernel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vsdm_kernel PRIVATE CGAL::CGAL)

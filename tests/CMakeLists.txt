@@ -35,6 +35,7 @@ add_executable(test_kernel
   kernel/repair/ball_growth.cpp
   kernel/repair/vertex_cover.cpp
   kernel/repair/structure_repair.cpp
+  kernel/repair/prepare.cpp
 )
 target_link_libraries(test_kernel PRIVATE vsdm_test_main vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 catch_discover_tests(test_kernel EXTRA_ARGS --warn NoTests)
