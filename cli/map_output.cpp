@@ -185,6 +185,12 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
     j.end_object();
   }
   j.end_array();
+  j.key("boundary_chords").begin_object();  // of the outer boundary; vsdm prepare splits them
+  j.key("boundary_chords").value(static_cast<std::uint64_t>(r.chords.boundary.size()));
+  j.key("bridges").value(static_cast<std::uint64_t>(r.chords.bridges.size()));
+  j.key("four_oms_tets").value(static_cast<std::uint64_t>(r.chords.four_oms));
+  j.key("tets_without_free_vertex").value(static_cast<std::uint64_t>(r.chords.no_free_vertex));
+  j.end_object();
   j.key("alignment").begin_object();
   j.key("scale").value(r.alignment.scale);
   j.key("from").begin_array().value(r.alignment.from[0]).value(r.alignment.from[1]).value(r.alignment.from[2]).end_array();

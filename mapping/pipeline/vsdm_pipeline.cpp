@@ -185,8 +185,13 @@ void Pipeline::check_input() {
   const MeshValidation val = validate_mesh(model_, vo);
   if (!val.valid()) {
     std::string msg = "the model is not a valid tet mesh:";
+    bool order_only = true;
     for (const ValidationIssue& i : val.issues)
-      if (i.severity == Severity::Error) msg += " " + i.message;
+      if (i.severity == Severity::Error) {
+        msg += " " + i.message;
+        order_only = order_only && i.code == "inconsistent_orientation";
+      }
+    if (order_only) msg += "; vsdm prepare makes the vertex order consistent";
     throw VsdmInputError(msg);
   }
   // Among the obstacles: a structure touching the outer surface or another
@@ -195,9 +200,19 @@ void Pipeline::check_input() {
     std::string msg = "the model cannot be mapped to a ball:";
     for (const std::string& o : val.obstacles) msg += " " + o + ";";
     msg.pop_back();
+    // Obstacles of the structures alone (the outer surface is a ball) are
+    // what vsdm prepare repairs, by relabelling.
+    const bool outer_ok = val.tet_components == 1 && val.outer.is_sphere();
+    bool structures_only = outer_ok;
+    for (const StructureReport& s : val.structures) structures_only = structures_only && s.tets > 0;
+    if (structures_only)
+      msg += "; vsdm prepare repairs the structures' surfaces by relabelling the fewest tets";
     throw VsdmInputError(msg);
   }
   const Census c = exact_census(model_);
+  if (c.mirrored())
+    throw VsdmInputError("every tet of the model is negative (exact predicates): its vertex order is mirrored; vsdm "
+                         "prepare reorients it");
   if (!c.all_positive())
     throw VsdmInputError("the model has " + std::to_string(c.zero + c.negative) +
                          " non-positive tets (exact predicates); vSDM maps a positive mesh: run vsdm untangle first");
@@ -257,7 +272,11 @@ void Pipeline::align() {
                          std::to_string(r_.chords.four_ims_outside[k]) +
                          " tets outside it with all four vertices on its surface: on a convex inner target they are "
                          "positive only in dents of the mapped surface, and no free vertex can fix the latter "
-                         "(vsdm split-chords removes both; mesh-image and phantom do by default)");
+                         "(vsdm prepare removes both; mesh-image and phantom do by default)");
+  if (r_.chords.no_free_vertex > 0)
+    st.notes.push_back(std::to_string(r_.chords.no_free_vertex) + " tets (" + std::to_string(r_.chords.four_oms) +
+                       " with four OMS vertices) have no free vertex: their signs are decided by the surface maps "
+                       "alone (vsdm prepare gives each a free vertex)");
   stage_done(st, t0);
 }
 
@@ -514,7 +533,7 @@ VsdmResult Pipeline::run() {
   topo_ = MeshTopology::build(model_);
   std::vector<std::vector<std::int32_t>> structures;
   for (const InnerTargetSpec& s : spec_.inner) structures.push_back(s.labels);
-  r_.chords = find_chords(model_, topo_, structures);
+  r_.chords = find_chords(model_, topo_, structures, true);
   classes_ = classify_vertices(model_, topo_, structures);
   const std::size_t nv = model_.points.size();
   oms_.assign(nv, 0);
@@ -541,11 +560,11 @@ VsdmResult Pipeline::run() {
   if (!r_.all_positive) {
     const Census& c = r_.stages.back().census;
     r_.failure = std::to_string(c.zero + c.negative) + " non-positive tets are left after v8 (see the v3/v7 notes)";
-    std::size_t oc = r_.chords.total_outer();
+    std::size_t oc = r_.chords.total_outer() + r_.chords.no_free_vertex;
     for (const std::size_t n : r_.chords.four_ims_outside) oc += n;
     if (oc > 0)
-      r_.failure += "; the model has outer chords or tets outside a structure with four vertices on its surface "
-                    "(see the align notes): vsdm split-chords removes them";
+      r_.failure += "; the model has outer chords or tets without a free vertex (see the align notes): vsdm prepare "
+                    "removes them";
   }
   return std::move(r_);
 }

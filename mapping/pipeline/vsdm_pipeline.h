@@ -132,8 +132,9 @@ struct Table1 {
 
 struct VsdmResult {
   TetMesh mapped;                    ///< target coordinates
-  /// The model's chords and tets with four IMS vertices, per structure
-  /// (kernel/repair/chords.h): outer ones are the likeliest to stay non-positive.
+  /// The model's chords and tets with four IMS vertices, per structure, and
+  /// those of the outer boundary (kernel/repair/chords.h, with the boundary):
+  /// outer ones are the likeliest to stay non-positive.
   Chords chords;
   Alignment alignment;
   std::vector<EllipsoidPose> inner_targets;  ///< as used (target coordinates)

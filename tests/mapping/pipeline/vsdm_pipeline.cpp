@@ -163,11 +163,25 @@ TEST_CASE("vsdm pipeline refuses labels that do not exist", "[vsdm_pipeline]") {
 TEST_CASE("vsdm pipeline refuses a structure touching the outer surface", "[vsdm_pipeline]") {
   const TetMesh model = block_model(6, {{0, 2, 2, 3, 2, 3, 12}});
   CHECK_THROWS_AS(run_vsdm(model, unit_ball({{12}}), quick_options()), VsdmInputError);
+  CHECK_THROWS_WITH(run_vsdm(model, unit_ball({{12}}), quick_options()),
+                    Catch::Contains("vsdm prepare repairs the structures' surfaces"));
+}
+
+TEST_CASE("vsdm pipeline names vsdm prepare for a mirrored or mixed vertex order", "[vsdm_pipeline]") {
+  TetMesh mirrored = block_model(6, {{2, 4, 2, 4, 2, 4, 12}});
+  for (std::size_t t = 0; t < mirrored.tets.size(); ++t) flip_tet(mirrored, t);
+  CHECK_THROWS_WITH(run_vsdm(mirrored, unit_ball({{12}}), quick_options()),
+                    Catch::Contains("mirrored; vsdm prepare reorients it"));
+  TetMesh mixed = block_model(6, {{2, 4, 2, 4, 2, 4, 12}});
+  flip_tet(mixed, 7);
+  CHECK_THROWS_WITH(run_vsdm(mixed, unit_ball({{12}}), quick_options()),
+                    Catch::Contains("vsdm prepare makes the vertex order consistent"));
 }
 
 TEST_CASE("vsdm pipeline refuses structures that touch each other", "[vsdm_pipeline]") {
   const TetMesh model = block_model(8, {{2, 3, 2, 5, 2, 5, 12}, {4, 5, 2, 5, 2, 5, 51}});
   CHECK_THROWS_WITH(run_vsdm(model, unit_ball({{12}, {51}}), quick_options()), Catch::Contains("touches structure 12"));
+  CHECK_THROWS_WITH(run_vsdm(model, unit_ball({{12}, {51}}), quick_options()), Catch::Contains("vsdm prepare repairs"));
 }
 
 TEST_CASE("vsdm pipeline refuses a non-genus-0 organ", "[vsdm_pipeline]") {
@@ -299,9 +313,9 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   CHECK(i4 < v5[0]);
   CHECK(!r.all_positive);  // and it says so, naming the tool that removes the cause
   CHECK(r.chords.four_ims_outside[0] >= 24);
-  CHECK(r.failure.find("vsdm split-chords removes them") != std::string::npos);
+  CHECK(r.failure.find("vsdm prepare removes them") != std::string::npos);
   bool noted = false;
-  for (const std::string& n : r.stages.front().notes) noted |= n.find("vsdm split-chords") != std::string::npos;
+  for (const std::string& n : r.stages.front().notes) noted |= n.find("vsdm prepare removes both") != std::string::npos;
   CHECK(noted);
   // One attempt: one v5.
   VsdmOptions one = quick_options();
