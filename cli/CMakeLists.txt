@@ -15,6 +15,7 @@ add_executable(vsdm
   mesh_image_command.cpp    # issue 4
   phantom_command.cpp       # issue 4
   split_chords_command.cpp  # outer chords (issue 6)
+  prepare_command.cpp       # issue 12: meshes made elsewhere
 )
 target_include_directories(vsdm PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vsdm PRIVATE vsdm_organ vsdm_mapping vsdm_io vsdm_kernel)

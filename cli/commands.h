@@ -33,6 +33,7 @@ int run_map(const Args& args);
 int run_mesh_image(const Args& args);
 int run_phantom(const Args& args);
 int run_split_chords(const Args& args);
+int run_prepare(const Args& args);
 
 /// Thrown for a bad command line; main prints it with the usage and exits 2.
 struct UsageError {

@@ -32,10 +32,16 @@ const char* kUsageText =
     "      exit 0 only when it is mappable to a ball\n"
     "  phantom OUT [--size TETS] [--seed S] [--report R.json] [--quiet]\n"
     "      the built-in brain-like phantom with two putamina (labels 1, 12, 51)\n"
-    "  split-chords IN OUT --inner LABELS [--inner LABELS]... [--report R.json] [--quiet]\n"
+    "  prepare IN OUT [--inner LABELS]... [--max-relabel-share S] [--chords both|outer|none]\n"
+    "          [--report R.json] [--max-ids N] [--quiet]\n"
+    "      make a labelled tet mesh made elsewhere mappable by vsdm map: vertex order,\n"
+    "      structure surfaces repaired by relabelling the fewest tets (within S of a\n"
+    "      label's volume, default 0.01), chords of the structures and the boundary split;\n"
+    "      every change reported; nothing written when refused\n"
+    "  split-chords IN OUT --inner LABELS [--inner LABELS]... [--boundary] [--report R.json] [--quiet]\n"
     "      split every edge outside a structure joining two of its surface vertices (an\n"
-    "      outer chord, which vSDM cannot map onto a convex target); mesh-image and\n"
-    "      phantom do it by default\n"
+    "      outer chord, which vSDM cannot map onto a convex target); --boundary: the outer\n"
+    "      boundary's too; mesh-image and phantom split the structures' by default\n"
     "  demo [--keep DIR]\n"
     "      the main job on built-in input: phantom -> map -> certified map and Table 1\n"
     "  map-surface MODEL TARGET OUT [--landmarks F] [--report R.json] [--seed S] [--mu-s M]\n"
@@ -75,6 +81,7 @@ int main(int argc, char** argv) {
     if (cmd == "mesh-image") return run_mesh_image(args);
     if (cmd == "phantom") return run_phantom(args);
     if (cmd == "split-chords") return run_split_chords(args);
+    if (cmd == "prepare") return run_prepare(args);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
       std::fputs(kUsageText, stdout);
       return kOk;

@@ -67,5 +67,11 @@ std::optional<ChordSides> parse_chords_option(const std::optional<std::string>& 
 /// member of j. Implemented in split_chords_command.cpp.
 std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
                                     ChordSides sides, JsonWriter& j, const Progress& progress);
+std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
+                                    const ChordSplitOptions& options, JsonWriter& j, const Progress& progress);
+/// The report lines and the "chords" member of j for splits already made
+/// (ms: their time).
+std::string chord_report(const ChordSplitResult& r, const std::vector<std::vector<std::int32_t>>& structures,
+                         const ChordSplitOptions& options, double ms, JsonWriter& j);
 
 }  // namespace vsdm::cli

@@ -1,7 +1,8 @@
-// vsdm split-chords: removes the outer chords of internal structures
-// (kernel/repair/chords.h) from a labelled tet mesh made elsewhere, by edge
-// splits; vsdm mesh-image and vsdm phantom do it by default. The file
-// written is validated and certified like theirs.
+// vsdm split-chords: removes the chords of internal structures (and, with
+// --boundary, of the outer boundary; kernel/repair/chords.h) from a labelled
+// tet mesh made elsewhere, by edge splits: the chord step of vsdm prepare
+// alone. vsdm mesh-image and vsdm phantom split the structures' chords by
+// default. The file written is validated and certified like theirs.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -33,23 +34,23 @@ std::optional<ChordSides> parse_chords_option(const std::optional<std::string>& 
   return parse_chord_sides(value.value_or("both"));
 }
 
-std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
-                                    ChordSides sides, JsonWriter& j, const Progress& progress) {
-  const char* which = sides == ChordSides::Both ? "inner and outer" : "outer";
-  progress(std::string("splitting the ") + which + " chords of " + std::to_string(structures.size()) +
-           " structures");
-  const auto t0 = std::chrono::steady_clock::now();
-  const ChordSplitResult r = split_chords(mesh, structures, sides);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-
+std::string chord_report(const ChordSplitResult& r, const std::vector<std::vector<std::int32_t>>& structures,
+                         const ChordSplitOptions& options, double ms, JsonWriter& j) {
+  const char* which = options.sides == ChordSides::Both ? "inner and outer" : "outer";
   const auto counts = [](const Chords& c, std::size_t k) {
     return std::to_string(c.outer[k].size()) + " outer chords (" + std::to_string(c.four_ims_outside[k]) +
            " tets outside with four IMS vertices), " + std::to_string(c.inner[k].size()) + " inner (" +
            std::to_string(c.four_ims_inside[k]) + " inside)";
   };
+  const auto boundary_counts = [](const Chords& c) {
+    return std::to_string(c.boundary.size()) + " chords, " + std::to_string(c.bridges.size()) +
+           " bridges between surfaces, " + std::to_string(c.four_oms) + " tets with four OMS vertices; " +
+           std::to_string(c.no_free_vertex) + " tets without a free vertex";
+  };
   std::string text;
   j.key("chords").begin_object();
-  j.key("sides").value(sides == ChordSides::Both ? "both" : "outer");
+  j.key("sides").value(options.sides == ChordSides::Both ? "both" : "outer");
+  j.key("boundary").value(options.boundary);
   j.key("structures").begin_array();
   for (std::size_t k = 0; k < structures.size(); ++k) {
     const std::int32_t label = structures[k].front();
@@ -68,8 +69,21 @@ std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector
     j.end_object();
   }
   j.end_array();
+  if (options.boundary) {
+    text += "  chords     outer boundary: " + boundary_counts(r.before) + "\n" +
+            "             after the splits: " + boundary_counts(r.after) + "\n";
+    for (const auto& [name, c] : {std::pair<const char*, const Chords*>{"boundary_before", &r.before}, {"boundary_after", &r.after}}) {
+      j.key(name).begin_object();
+      j.key("boundary_chords").value(static_cast<std::uint64_t>(c->boundary.size()));
+      j.key("bridges").value(static_cast<std::uint64_t>(c->bridges.size()));
+      j.key("four_oms_tets").value(static_cast<std::uint64_t>(c->four_oms));
+      j.key("tets_without_free_vertex").value(static_cast<std::uint64_t>(c->no_free_vertex));
+      j.end_object();
+    }
+  }
   j.key("chords_split").value(static_cast<std::uint64_t>(r.split));
   j.key("faces_split").value(static_cast<std::uint64_t>(r.faces_split));
+  j.key("tets_split").value(static_cast<std::uint64_t>(r.tets_split));
   j.key("vertices_added").value(static_cast<std::uint64_t>(r.vertices_added));
   j.key("tets_added").value(static_cast<std::uint64_t>(r.tets_added));
   j.key("refused_chords").begin_array();
@@ -81,27 +95,49 @@ std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector
   j.end_array();
   j.key("ms").value(ms);
   j.end_object();
-  text += "  chords     " + std::to_string(r.split) + " " + which + " chords split at their midpoints, " +
-          std::to_string(r.faces_split) + " faces of tets with four IMS vertices at their centroids: " +
+  text += "  chords     " + std::to_string(r.split) + " " + which + (options.boundary ? " chords and bridges" : " chords") +
+          " split at their midpoints, " + std::to_string(r.faces_split) + " faces of tets " +
+          (options.boundary ? "without a free vertex" : "with four IMS vertices") + " at their centroids" +
+          (r.tets_split ? ", " + std::to_string(r.tets_split) + " tets at their centroids" : std::string()) + ": " +
           std::to_string(r.vertices_added) + " vertices and " + std::to_string(r.tets_added) + " tets added, " +
           fmt("%.2f", ms / 1000) + " s\n";
   if (!r.refused.empty() || !r.refused_tets.empty())
     text += "  warning    " + std::to_string(r.refused.size()) + " chords and " +
             std::to_string(r.refused_tets.size()) +
-            " tets not split (a rounded midpoint would make a tet non-positive, or no face can be split): "
-            "vsdm map may fail there\n";
+            " tets not split (no candidate point made every new tet positive, or lay exactly on a simplex whose tets "
+            "carry two labels): vsdm map may fail there\n";
   return text;
 }
 
+std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
+                                    const ChordSplitOptions& options, JsonWriter& j, const Progress& progress) {
+  const char* which = options.sides == ChordSides::Both ? "inner and outer" : "outer";
+  progress(std::string("splitting the ") + which + " chords of " + std::to_string(structures.size()) + " structures" +
+           (options.boundary ? " and of the outer boundary" : ""));
+  const auto t0 = std::chrono::steady_clock::now();
+  const ChordSplitResult r = split_chords(mesh, structures, options);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return chord_report(r, structures, options, ms, j);
+}
+
+std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
+                                    ChordSides sides, JsonWriter& j, const Progress& progress) {
+  ChordSplitOptions o;
+  o.sides = sides;
+  return split_chords_for_output(mesh, structures, o, j, progress);
+}
+
 int run_split_chords(const Args& args) {
-  const Options o(args, {"inner", "chords", "report", "max-ids"}, {"quiet"});
+  const Options o(args, {"inner", "chords", "report", "max-ids"}, {"quiet", "boundary"});
   if (o.positional().size() != 2) throw UsageError{"split-chords takes an input and an output mesh file"};
   const std::string& in = o.positional()[0];
   const std::string& out = o.positional()[1];
   std::vector<std::vector<std::int32_t>> structures;
   for (const std::string& s : o.values("inner")) structures.push_back(parse_label_list("inner", s));
   if (structures.empty()) throw UsageError{"split-chords needs --inner LABELS for each internal structure"};
-  const ChordSides sides = parse_chord_sides(o.value("chords").value_or("both"));
+  ChordSplitOptions chord_options;
+  chord_options.sides = parse_chord_sides(o.value("chords").value_or("both"));
+  chord_options.boundary = o.flag("boundary");
   const bool quiet = o.flag("quiet");
   const std::size_t max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const auto report = o.value("report");
@@ -162,7 +198,7 @@ int run_split_chords(const Args& args) {
     return fail(kInvalidMesh, "NOT WRITTEN: " + in + " has " + std::to_string(before.negative + before.zero) +
                                   " non-positive tets; the splits need a positive mesh (run vsdm untangle first)");
 
-  text += split_chords_for_output(mesh, structures, sides, j, progress);
+  text += split_chords_for_output(mesh, structures, chord_options, j, progress);
   const ModelOutcome r = finish_model(mesh, out, structures, max_ids, j, progress);
   text += r.text + "  verdict    " + r.verdict + "\n";
   j.key("verdict").value(r.verdict);

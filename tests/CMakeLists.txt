@@ -95,6 +95,7 @@ add_executable(test_cli
   cli/commands.cpp
   cli/map.cpp
   cli/mesh_image.cpp
+  cli/prepare.cpp
 )
 target_link_libraries(test_cli PRIVATE vsdm_test_main vsdm_io ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_compile_definitions(test_cli PRIVATE VSDM_EXE="$<TARGET_FILE:vsdm>")
