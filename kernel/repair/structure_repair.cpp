@@ -195,6 +195,7 @@ class Repair {
   std::vector<std::int32_t> depth_from(const Ids& sources, const Flags& through) const;
   Flags grow_inside(const Flags& in) const;
   Flags grow_outside(const Flags& in) const;
+  Flags local_repair(const Flags& in, const Flags& may_fill, bool fill) const;
   double cost(const Flags& a, const Flags& b) const {
     double c = 0;
     for (std::size_t t = 0; t < a.size(); ++t)
@@ -300,6 +301,63 @@ Flags Repair::grow_outside(const Flags& in) const {
   for (std::size_t t = 0; t < in.size(); ++t)
     if (out[t]) priority[t] = priority_of(static_cast<std::int32_t>(t), depth);
   return grow_ball(mesh_, topo_, out, priority, -1);
+}
+
+// Pinches one vertex at a time: around each vertex of the structure whose
+// tets (or, with fill, whose outside tets) fall into two or more fans
+// (connected through faces at the vertex), all fans but the heaviest
+// change side. At a self-contact of a putamen along an edge this takes
+// the lighter side's tets at each end of the edge, which may be different
+// sides: lighter than a ball grown from one side, which takes one side at
+// both. Outside tets that may not join (may_fill[t] == 0) keep a fan out.
+Flags Repair::local_repair(const Flags& in, const Flags& may_fill, bool fill) const {
+  Flags cur = in;
+  Ids fan;
+  std::vector<std::int32_t> component;
+  for (int pass = 0; pass < 4; ++pass) {
+    bool changed = false;
+    Flags seen(mesh_.points.size(), 0);
+    for (std::size_t t = 0; t < cur.size(); ++t) {
+      if (!cur[t]) continue;
+      for (const std::int32_t v : mesh_.tets[t]) {
+        if (seen[v]) continue;
+        seen[v] = 1;
+        // The side's tets around v and their fans.
+        fan.clear();
+        for (const std::int32_t u : topo_.one_ball(v))
+          if ((cur[u] != 0) != fill) fan.push_back(u);
+        if (fan.size() < 2) continue;
+        UnionFind uf(fan.size());
+        for (std::size_t i = 0; i < fan.size(); ++i)
+          for (int f = 0; f < 4; ++f) {
+            if (mesh_.tets[fan[i]][f] == v) continue;  // the face opposite v does not hold v
+            const std::int32_t u = topo_.neighbor(static_cast<std::size_t>(fan[i]), f);
+            const auto it = std::find(fan.begin(), fan.end(), u);
+            if (u >= 0 && it != fan.end()) uf.unite(static_cast<std::int32_t>(i), static_cast<std::int32_t>(it - fan.begin()));
+          }
+        std::map<std::int32_t, double> weight;
+        std::map<std::int32_t, bool> movable;
+        for (std::size_t i = 0; i < fan.size(); ++i) {
+          const std::int32_t r = uf.find(static_cast<std::int32_t>(i));
+          weight[r] += volume_[fan[i]];
+          movable.emplace(r, true);
+          if (fill && !may_fill[fan[i]]) movable[r] = false;
+        }
+        if (weight.size() < 2) continue;
+        std::int32_t keep = -1;
+        for (const auto& [r, w] : weight)
+          if (keep < 0 || !movable[r] || (movable[keep] && w > weight[keep])) keep = r;
+        for (std::size_t i = 0; i < fan.size(); ++i) {
+          const std::int32_t r = uf.find(static_cast<std::int32_t>(i));
+          if (r == keep || !movable[r]) continue;
+          cur[fan[i]] = fill ? 1 : 0;
+          changed = true;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  return cur;
 }
 
 void Repair::outer_contact() {
@@ -499,6 +557,25 @@ void Repair::topology(std::size_t k) {
   consider("the cut", cut_ball);
   if (fill_whole) consider("the fill", pure_fill);
   consider("the mixed repair", mixed);
+  // Pinches vertex by vertex, then a ball grown inside for what is left.
+  Flags may_fill(in.size(), 0);
+  for (std::size_t t = 0; t < in.size(); ++t) {
+    const Tet& q = mesh_.tets[t];
+    may_fill[t] = owner_[t] < 0 &&
+                  std::none_of(q.begin(), q.end(), [&](std::int32_t v) { return topo_.on_boundary(v) || other[v]; });
+  }
+  for (const bool fill : {false, true}) {
+    Flags local = local_repair(in, may_fill, fill);
+    if (local == in) continue;
+    Ids set = members(local);
+    if (!counter_(set, local, other).valid()) local = grow_inside(local);
+    set = members(local);
+    if (counter_(set, local, other).valid())
+      results.push_back({fill ? "the local fill" : "the local cut", local, cost(local, in), 0});
+  }
+  for (Result& x : results)
+    if (x.changed == 0)
+      for (std::size_t t = 0; t < x.in.size(); ++t) x.changed += x.in[t] != in[t];
   std::string found = std::to_string(before.tet_components) + " pieces, " + std::to_string(before.surface_components) +
                       " surface components, Euler characteristic " + std::to_string(before.euler) + ", " +
                       std::to_string(before.nonmanifold_edges) + " non-manifold edges and " +

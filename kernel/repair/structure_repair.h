@@ -32,9 +32,12 @@
 //    and structure plus the fill are each a ball, provably; their pieces
 //    (clusters of tets sharing vertices) are then tried cheapest first,
 //    keeping each that lowers the count of defects (StructureFacts), and
-//    when that stalls a ball is grown again inside what it reached. Of the
-//    three results (cut, fill, mixed) the one that moves the least volume
-//    is kept.
+//    when that stalls a ball is grown again inside what it reached. And
+//    vertex by vertex: where the structure's tets around a vertex (or the
+//    outside tets) fall into two or more fans, all but the heaviest change
+//    side, then a ball is grown inside what is left (the local cut and
+//    fill: at a self-contact along an edge, the lighter side at each end).
+//    Of the five results the valid one that moves the least volume is kept.
 //
 // Each phase is re-checked by the facts below (the surface's components,
 // Euler characteristic and non-manifold edges and vertices, via

@@ -3,22 +3,19 @@
 // vertex order, and every refusal with its reason.
 #include "kernel/repair/prepare.h"
 
-#include <gmpxx.h>
-
 #include <algorithm>
-#include <cstring>
 #include <map>
 #include <random>
 #include <set>
+#include <functional>
 #include <tuple>
 
 #include <catch2/catch.hpp>
 
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/topology.h"
-#include "tests/support/exact_oracle.h"
 #include "tests/support/labelled_cube.h"
-#include "tests/support/structure_oracle.h"
+#include "tests/support/prepare_oracle.h"
 
 using vsdm::PrepareOptions;
 using vsdm::PrepareRefusal;
@@ -30,74 +27,8 @@ namespace {
 
 using Structures = std::vector<std::vector<std::int32_t>>;
 
-mpq_class abs_det(const TetMesh& m, std::size_t t) {
-  const auto& q = m.tets[t];
-  return abs(vsdm::test::rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]));
-}
-
-std::set<std::array<std::int32_t, 3>> boundary_of(const TetMesh& m) {
-  std::set<std::array<std::int32_t, 3>> s;
-  for (auto t : vsdm::MeshTopology::build(m).boundary_triangles()) {
-    std::sort(t.begin(), t.end());
-    s.insert(t);
-  }
-  return s;
-}
-
-// Every invariant of prepare_mesh on a mesh `in` prepared into `out`.
 void check_invariants(const TetMesh& in, const TetMesh& out, const PrepareResult& r, const Structures& structures) {
-  const std::size_t nv = in.points.size();
-  // Old vertices keep their ids and bits.
-  REQUIRE(out.points.size() >= nv);
-  CHECK(std::memcmp(out.points.data(), in.points.data(), nv * sizeof(vsdm::Point3)) == 0);
-  // The boundary keeps its triangles.
-  CHECK(boundary_of(out) == boundary_of(in));
-  // Every tet without a new vertex is one of the input's (up to order).
-  std::set<vsdm::Tet> old;
-  for (auto q : in.tets) {
-    std::sort(q.begin(), q.end());
-    old.insert(q);
-  }
-  for (auto q : out.tets) {
-    if (std::any_of(q.begin(), q.end(), [&](std::int32_t v) { return v >= static_cast<std::int32_t>(nv); })) continue;
-    std::sort(q.begin(), q.end());
-    CHECK(old.count(q) == 1);
-  }
-  // Every tet strictly positive (rational orientation), the total volume
-  // exactly the input's, each label's exactly the input's plus and minus
-  // the tets the report lists.
-  mpq_class total_in = 0, total_out = 0;
-  std::map<std::int32_t, mpq_class> expected, got;
-  for (std::size_t t = 0; t < in.tets.size(); ++t) {
-    const mpq_class v = abs_det(in, t);
-    total_in += v;
-    expected[in.labels[t]] += v;
-  }
-  for (const vsdm::RelabelledTet& x : r.structures.relabelled) {
-    CHECK(in.labels[x.tet] == x.old_label);
-    const mpq_class v = abs_det(in, static_cast<std::size_t>(x.tet));
-    expected[x.old_label] -= v;
-    expected[x.new_label] += v;
-  }
-  for (std::size_t t = 0; t < out.tets.size(); ++t) {
-    const auto& q = out.tets[t];
-    const mpq_class v = vsdm::test::rational_det(out.points[q[0]], out.points[q[1]], out.points[q[2]], out.points[q[3]]);
-    CHECK(sgn(v) > 0);
-    total_out += v;
-    got[out.labels[t]] += v;
-  }
-  CHECK(total_out == total_in);
-  for (auto it = expected.begin(); it != expected.end();) it = it->second == 0 ? expected.erase(it) : std::next(it);
-  CHECK(got == expected);
-  // A model vsdm map accepts, every tet with a free vertex.
-  CHECK(vsdm::test::structures_valid(out, structures));
-  if (r.chords_ran && r.chords.refused.empty() && r.chords.refused_tets.empty()) {
-    const vsdm::VertexClasses vc = vsdm::classify_vertices(out, vsdm::MeshTopology::build(out), structures);
-    std::size_t without = 0;
-    for (const auto& q : out.tets)
-      without += std::none_of(q.begin(), q.end(), [&](std::int32_t v) { return vc.cls[v] == vsdm::VertexClass::Inner; });
-    CHECK(without == 0);
-  }
+  CHECK(vsdm::test::prepare_violation(in, out, r, structures) == "");
 }
 
 // Two rough balls (12 left, 51 right), their cells near the surface
@@ -244,4 +175,29 @@ TEST_CASE("prepare of a clean model changes nothing but the chords", "[prepare]"
   CHECK(rc.chords.before.four_oms > 0);
   CHECK(rc.chords.after.no_free_vertex == 0);
   check_invariants(input, s, rc, po.structures);
+}
+
+TEST_CASE("the invariant oracle notices each kind of broken invariant", "[prepare]") {
+  TetMesh m = labelled_cube(5, [](int i, int j, int k) { return i >= 1 && i <= 3 && j >= 1 && j <= 3 && k >= 1 && k <= 3 ? 12 : 1; });
+  m.labels[0] = 12;  // an island at a corner: relabelled by the repair
+  const TetMesh input = m;
+  PrepareOptions po;
+  po.structures = {{12}};
+  po.repair.max_share = 1;
+  const PrepareResult r = vsdm::prepare_mesh(m, po);
+  REQUIRE(r.ok());
+  REQUIRE(!r.structures.relabelled.empty());
+  REQUIRE(vsdm::test::prepare_violation(input, m, r, po.structures).empty());
+  const auto broken = [&](const std::function<void(TetMesh&, PrepareResult&)>& edit, const std::string& what) {
+    TetMesh x = m;
+    PrepareResult y = r;
+    edit(x, y);
+    CHECK(vsdm::test::prepare_violation(input, x, y, po.structures).find(what) != std::string::npos);
+  };
+  broken([](TetMesh& x, PrepareResult&) { x.points[3][0] += 1e-9; }, "an old vertex moved");
+  broken([](TetMesh& x, PrepareResult&) { x.labels[100] = x.labels[100] == 1 ? 12 : 1; }, "label");
+  broken([](TetMesh&, PrepareResult& y) { y.structures.relabelled.pop_back(); }, "label");
+  broken([](TetMesh& x, PrepareResult&) { vsdm::flip_tet(x, 5); }, "not strictly positive");
+  broken([](TetMesh& x, PrepareResult&) { x.labels.back() = x.labels.back() == 1 ? 12 : 1; }, "volume");
+  broken([](TetMesh& x, PrepareResult&) { x.points.back()[0] += 10; }, "not strictly positive");
 }

@@ -239,6 +239,34 @@ TEST_CASE("a structure pinched at an edge: the fewest tets, as the brute force f
   check_labels_follow(before, m, r);
 }
 
+TEST_CASE("a structure touching itself along an edge (a C whose ends meet): cut, as few as the brute force", "[structure_repair]") {
+  // Seven cells of a layer around (2, 2): the ends (3, 2) and (2, 1) meet
+  // along the edge x = 3/6, y = 2/6 only; one piece, one surface with a
+  // non-manifold edge. Joining the ends would make a ring (genus 1).
+  const std::set<std::pair<int, int>> c{{2, 1}, {1, 1}, {1, 2}, {1, 3}, {2, 3}, {3, 3}, {3, 2}};
+  TetMesh m = labelled_cube(6, [&](int i, int j, int k) { return k == 2 && c.count({i, j}) ? 12 : 1; });
+  const TetMesh before = m;
+  // The brute force over the two end cells (a fill cannot help: it would
+  // close the ring), every set of up to all of their 12 tets.
+  std::vector<std::int32_t> ends;
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    const auto cell = vsdm::test::cell_of(m, t, 6);
+    if (cell[2] == 2 && ((cell[0] == 3 && cell[1] == 2) || (cell[0] == 2 && cell[1] == 1)))
+      ends.push_back(static_cast<std::int32_t>(t));
+  }
+  REQUIRE(ends.size() == 12);
+  const int minimum = brute_min(m, ends, 6);
+  REQUIRE(minimum >= 1);
+  const StructureRepairResult r = repair(m, {{12}});
+  REQUIRE(r.applied());
+  CHECK(r.before[0].tet_components == 1);
+  CHECK(r.before[0].nonmanifold_edges == 1);
+  CHECK(static_cast<int>(r.relabelled.size()) == minimum);
+  for (const auto& x : r.relabelled) CHECK(x.cause == RepairCause::Cut);
+  CHECK(structures_valid(m, {{12}}));
+  check_labels_follow(before, m, r);
+}
+
 TEST_CASE("a structure pinched at a vertex: the fewest tets, as the brute force finds", "[structure_repair]") {
   TetMesh m = labelled_cube(5, [](int i, int j, int k) { return (i == 1 && j == 1 && k == 1) || (i == 2 && j == 2 && k == 2) ? 12 : 1; });
   const TetMesh before = m;

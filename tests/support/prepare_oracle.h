@@ -1,0 +1,97 @@
+#pragma once
+// The invariants of vsdm prepare (kernel/repair/prepare.h), checked with
+// GMP rationals and the validation's own judgement, for the tests and the
+// fuzz harness: the first invariant a prepared mesh breaks, or "".
+
+#include <gmpxx.h>
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "kernel/mesh/topology.h"
+#include "kernel/repair/prepare.h"
+#include "tests/support/exact_oracle.h"
+#include "tests/support/structure_oracle.h"
+
+namespace vsdm::test {
+
+inline std::set<std::array<std::int32_t, 3>> unoriented_boundary(const TetMesh& m) {
+  std::set<std::array<std::int32_t, 3>> s;
+  for (auto t : MeshTopology::build(m).boundary_triangles()) {
+    std::sort(t.begin(), t.end());
+    s.insert(t);
+  }
+  return s;
+}
+
+/// in: the mesh given to prepare_mesh (valid, every tet positive or
+/// negative after reorientation); out: the mesh it returned with r.
+inline std::string prepare_violation(const TetMesh& in, const TetMesh& out, const PrepareResult& r,
+                                     const std::vector<std::vector<std::int32_t>>& structures) {
+  const std::size_t nv = in.points.size();
+  if (out.points.size() < nv || std::memcmp(out.points.data(), in.points.data(), nv * sizeof(Point3)) != 0)
+    return "an old vertex moved or vanished";
+  if (out.labels.size() != out.tets.size()) return "labels and tets differ in number";
+  if (unoriented_boundary(out) != unoriented_boundary(in)) return "the boundary triangles changed";
+  std::set<Tet> old;
+  for (Tet q : in.tets) {
+    std::sort(q.begin(), q.end());
+    old.insert(q);
+  }
+  for (Tet q : out.tets) {
+    if (std::any_of(q.begin(), q.end(), [&](std::int32_t v) { return v >= static_cast<std::int32_t>(nv); })) continue;
+    std::sort(q.begin(), q.end());
+    if (!old.count(q)) return "a tet without a new vertex is not one of the input's";
+  }
+  // Volumes: every output tet strictly positive; the total and each label's
+  // exactly the input's, moved by the reported relabelling only.
+  mpq_class total_in = 0, total_out = 0;
+  std::map<std::int32_t, mpq_class> expected, got;
+  const auto det = [](const TetMesh& m, std::size_t t) {
+    const Tet& q = m.tets[t];
+    return rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]);
+  };
+  for (std::size_t t = 0; t < in.tets.size(); ++t) {
+    const mpq_class v = abs(det(in, t));
+    total_in += v;
+    expected[in.labels[t]] += v;
+  }
+  std::set<std::int32_t> listed;
+  for (const RelabelledTet& x : r.structures.relabelled) {
+    if (x.tet < 0 || static_cast<std::size_t>(x.tet) >= in.tets.size() || !listed.insert(x.tet).second)
+      return "a relabelled tet id is out of range or listed twice";
+    if (in.labels[x.tet] != x.old_label || x.new_label == x.old_label) return "a relabelled tet's old label is wrong";
+    const mpq_class v = abs(det(in, static_cast<std::size_t>(x.tet)));
+    expected[x.old_label] -= v;
+    expected[x.new_label] += v;
+  }
+  for (std::size_t t = 0; t < out.tets.size(); ++t) {
+    const mpq_class v = det(out, t);
+    if (sgn(v) <= 0) return "tet " + std::to_string(t) + " of the output is not strictly positive";
+    total_out += v;
+    got[out.labels[t]] += v;
+  }
+  if (total_out != total_in) return "the total volume changed";
+  for (auto it = expected.begin(); it != expected.end();) it = it->second == 0 ? expected.erase(it) : std::next(it);
+  if (got != expected) return "a label's volume changed by more or less than the reported relabelling";
+  // Labels of the old tets: as the input's but where reported.
+  for (std::size_t t = 0; t < in.tets.size(); ++t)
+    if (!listed.count(static_cast<std::int32_t>(t)) && out.labels[t] != in.labels[t])
+      return "tet " + std::to_string(t) + " changed label without being reported";
+  for (const RelabelledTet& x : r.structures.relabelled)
+    if (out.labels[x.tet] != x.new_label) return "tet " + std::to_string(x.tet) + " does not carry its reported label";
+  if (!structures_valid(out, structures)) return "a structure is not a genus-0 ball strictly inside";
+  if (r.chords_ran && r.chords.refused.empty() && r.chords.refused_tets.empty()) {
+    const VertexClasses vc = classify_vertices(out, MeshTopology::build(out), structures);
+    for (const Tet& q : out.tets)
+      if (std::none_of(q.begin(), q.end(), [&](std::int32_t v) { return vc.cls[v] == VertexClass::Inner; }))
+        return "a tet has no free vertex";
+  }
+  return {};
+}
+
+}  // namespace vsdm::test
