@@ -1,6 +1,7 @@
 #include "kernel/repair/prepare.h"
 
 #include <algorithm>
+#include <chrono>
 #include <set>
 #include <stdexcept>
 
@@ -94,10 +95,14 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
 
   // 4. Structure surfaces.
   progress("repairing the structure surfaces");
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto t0 = Clock::now();
   {
     const MeshTopology topo = MeshTopology::build(work);
     r.structures = repair_structures(work, topo, options.structures, options.repair);
   }
+  r.repair_seconds = since(t0);
   if (!r.structures.applied()) return refuse(PrepareRefusal::StructureRepair, r.structures.refused);
 
   // 5. Chords, with the outer boundary.
@@ -106,7 +111,9 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
     ChordSplitOptions co;
     co.sides = *options.chords;
     co.boundary = true;
+    t0 = Clock::now();
     r.chords = split_chords(work, options.structures, co);
+    r.chords_seconds = since(t0);
     r.chords_ran = true;
   }
 

@@ -77,6 +77,7 @@ struct PrepareResult {
   ChordSplitResult chords;
   MeshValidation output;            ///< of the result, with the structures
   Census output_census;
+  double repair_seconds = 0, chords_seconds = 0;  ///< wall time of steps 4 and 5
   bool ok() const { return refusal == PrepareRefusal::None; }
 };
 
