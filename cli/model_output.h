@@ -56,6 +56,11 @@ ModelOutcome finish_model(const TetMesh& mesh, const std::string& path,
 int emit_model_report(const char* command, const std::string& text, const ModelOutcome& r, bool quiet,
                       const std::optional<std::string>& report, const std::string& json);
 
+/// UsageError when the output mesh or the report would overwrite the input
+/// mesh (any of its files), the report is the output, or the output's
+/// format is unknown. Implemented in split_chords_command.cpp.
+void check_mesh_paths(const std::string& in, const std::string& out, const std::optional<std::string>& report);
+
 /// --chords both|outer (UsageError otherwise; "none" is the caller's).
 ChordSides parse_chord_sides(const std::string& s);
 /// --chords of mesh-image and phantom: both (the default), outer, or none

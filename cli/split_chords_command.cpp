@@ -127,6 +127,20 @@ std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector
   return split_chords_for_output(mesh, structures, o, j, progress);
 }
 
+void check_mesh_paths(const std::string& in, const std::string& out, const std::optional<std::string>& report) {
+  for (const std::string& a : mesh_files(in)) {
+    for (const std::string& b : mesh_files(out))
+      if (a == b || same_file(a, b)) throw UsageError{"the output " + b + " would overwrite the input"};
+    if (report && (*report == a || same_file(*report, a))) throw UsageError{"--report would overwrite the input " + a};
+  }
+  if (report && *report == out) throw UsageError{"--report must name a file other than the output"};
+  try {
+    format_from_path(out);
+  } catch (const ParseError& e) {
+    throw UsageError{e.what()};
+  }
+}
+
 int run_split_chords(const Args& args) {
   const Options o(args, {"inner", "chords", "report", "max-ids"}, {"quiet", "boundary"});
   if (o.positional().size() != 2) throw UsageError{"split-chords takes an input and an output mesh file"};
@@ -141,17 +155,7 @@ int run_split_chords(const Args& args) {
   const bool quiet = o.flag("quiet");
   const std::size_t max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const auto report = o.value("report");
-  for (const std::string& a : mesh_files(in)) {
-    for (const std::string& b : mesh_files(out))
-      if (a == b || same_file(a, b)) throw UsageError{"the output " + b + " would overwrite the input"};
-    if (report && (*report == a || same_file(*report, a))) throw UsageError{"--report would overwrite the input " + a};
-  }
-  if (report && *report == out) throw UsageError{"--report must name a file other than the output"};
-  try {
-    format_from_path(out);
-  } catch (const ParseError& e) {
-    throw UsageError{e.what()};
-  }
+  check_mesh_paths(in, out, report);
 
   const Progress progress("split-chords", quiet);
   JsonWriter j;

@@ -48,6 +48,9 @@ vsdm_add_fuzzer(fuzz_census vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # Chords of internal structures and their splits, against a brute-force
 # count and a GMP rational orientation of every new tet.
 vsdm_add_fuzzer(fuzz_chords vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# vsdm prepare (vertex order, structure repairs, chords with the boundary)
+# against its invariants in GMP rationals and validate_mesh.
+vsdm_add_fuzzer(fuzz_prepare vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # Kernel regions of link polyhedra against a rational vertex-enumeration oracle.
 vsdm_add_fuzzer(fuzz_link_kernel vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 vsdm_add_fuzzer(fuzz_inr vsdm_io)

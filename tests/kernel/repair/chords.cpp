@@ -25,6 +25,21 @@ using vsdm::test::labelled_cube;
 
 namespace {
 
+// Sorted face -> the tets holding it.
+std::map<std::array<std::int32_t, 3>, std::vector<std::size_t>> faces_of(const TetMesh& m) {
+  std::map<std::array<std::int32_t, 3>, std::vector<std::size_t>> faces;
+  for (std::size_t t = 0; t < m.tets.size(); ++t)
+    for (int i = 0; i < 4; ++i) {
+      std::array<std::int32_t, 3> f{};
+      int k = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != i) f[k++] = m.tets[t][j];
+      std::sort(f.begin(), f.end());
+      faces[f].push_back(t);
+    }
+  return faces;
+}
+
 // The chords by brute force over vertex pairs, without topology: surfaces
 // from face counts, edges from the tets.
 struct OracleChords {
@@ -36,17 +51,7 @@ OracleChords oracle_chords(const TetMesh& m, const std::vector<std::vector<std::
   const auto in = [&](std::size_t s, std::size_t t) {
     return std::count(structures[s].begin(), structures[s].end(), m.labels[t]) > 0;
   };
-  // sorted face -> the tets holding it
-  std::map<std::array<std::int32_t, 3>, std::vector<std::size_t>> faces;
-  for (std::size_t t = 0; t < m.tets.size(); ++t)
-    for (int i = 0; i < 4; ++i) {
-      std::array<std::int32_t, 3> f{};
-      int k = 0;
-      for (int j = 0; j < 4; ++j)
-        if (j != i) f[k++] = m.tets[t][j];
-      std::sort(f.begin(), f.end());
-      faces[f].push_back(t);
-    }
+  const auto faces = faces_of(m);
   std::set<std::int32_t> ims;
   std::set<Edge> surface_edges;  // of every structure and of the boundary
   for (const auto& [f, ts] : faces) {
@@ -306,16 +311,7 @@ struct OracleBoundary {
 };
 
 OracleBoundary oracle_boundary(const TetMesh& m, const std::vector<std::vector<std::int32_t>>& structures) {
-  std::map<std::array<std::int32_t, 3>, std::vector<std::size_t>> faces;
-  for (std::size_t t = 0; t < m.tets.size(); ++t)
-    for (int i = 0; i < 4; ++i) {
-      std::array<std::int32_t, 3> f{};
-      int k = 0;
-      for (int j = 0; j < 4; ++j)
-        if (j != i) f[k++] = m.tets[t][j];
-      std::sort(f.begin(), f.end());
-      faces[f].push_back(t);
-    }
+  const auto faces = faces_of(m);
   const auto in = [&](std::size_t s, std::size_t t) {
     return std::count(structures[s].begin(), structures[s].end(), m.labels[t]) > 0;
   };

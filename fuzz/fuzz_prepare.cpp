@@ -1,0 +1,137 @@
+// libFuzzer harness for kernel/repair/prepare.h (vsdm prepare): random
+// labelled Kuhn cubes with defects, against the invariants checked with GMP
+// rationals and validate_mesh (tests/support/prepare_oracle.h):
+//   - prepared: old vertices keep their ids and bits; the same boundary
+//     triangles; every tet strictly positive (mpq); the total volume and
+//     each label's exactly the input's moved by the reported relabelling;
+//     every structure a genus-0 ball strictly inside; every tet with a
+//     free vertex unless a split was refused;
+//   - refused: the mesh is left as it was, and the refusal is the one the
+//     input calls for: NonPositive exactly when a tet of the unflipped
+//     mesh is non-positive (mpq); a structure repair refused over the
+//     budget succeeds (or empties a structure) with no budget.
+//
+// The bytes choose the cube (3 to 5 cells a side), the cells of two
+// structures (and of a second outside label) inside it, single tets
+// toggled, a jitter of the vertices (above about 0.25 some tets invert), a
+// scale and offset of the coordinates, a mirrored or mixed vertex order,
+// the budget and the chord sides. Missing bytes read as 0.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/repair/prepare.h"
+#include "tests/support/exact_oracle.h"
+#include "tests/support/prepare_oracle.h"
+
+namespace {
+
+using vsdm::TetMesh;
+
+[[noreturn]] void fail(const std::string& what) {
+  std::fprintf(stderr, "\nvsdm prepare check failed: %s\n", what.c_str());
+  __builtin_trap();
+}
+
+class Bytes {
+ public:
+  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
+  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t n_, pos_ = 0;
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Bytes b(data, size);
+  vsdm::CubeMeshOptions o;
+  o.n = 3 + b.u8() % 3;
+  o.jitter = (b.u8() % 48) / 128.0;
+  o.seed = b.u8();
+  const int scale_exp = static_cast<int>(b.u8() % 41) - 20;
+  static const double kOffsets[] = {0.0, 1.0, 1e6, 1e12};
+  const double offset = kOffsets[b.u8() % 4];
+  const int order = b.u8() % 3;  // 0 as made, 1 mirrored, 2 mixed
+  static const double kShares[] = {0.01, 0.1, 1.0, 1e9};
+  const double share = kShares[b.u8() % 4];
+  const std::uint8_t chords = b.u8() % 3;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  const int n = o.n;
+  std::vector<std::int32_t> cell_label(static_cast<std::size_t>(n * n * n), 1);
+  for (std::int32_t& l : cell_label) {
+    const int x = b.u8() % 8;
+    l = x < 3 ? 12 : x < 5 ? 51 : x == 5 ? 2 : 1;
+  }
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    int c[3];
+    for (int a = 0; a < 3; ++a) {
+      double s = 0;
+      for (const std::int32_t v : m.tets[t]) s += m.points[v][a];
+      c[a] = std::clamp(static_cast<int>(std::floor(s / 4 * n)), 0, n - 1);
+    }
+    m.labels[t] = cell_label[static_cast<std::size_t>((c[0] * n + c[1]) * n + c[2])];
+  }
+  for (int k = b.u8() % 6; k > 0; --k) {
+    const std::size_t t = (b.u8() | (b.u8() << 8)) % m.tets.size();
+    m.labels[t] = b.u8() % 2 ? 12 : 1;
+  }
+  for (vsdm::Point3& p : m.points)
+    for (double& x : p) x = std::ldexp(x, scale_exp) + offset;
+  // The geometric truth, before any flip: does a tet fail to be positive?
+  bool non_positive = false;
+  for (const vsdm::Tet& q : m.tets)
+    non_positive |= sgn(vsdm::test::rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]])) <= 0;
+  if (order == 1)
+    for (std::size_t t = 0; t < m.tets.size(); ++t) vsdm::flip_tet(m, t);
+  if (order == 2)
+    for (std::size_t t = 0; t < m.tets.size(); ++t)
+      if (b.u8() % 4 == 0) vsdm::flip_tet(m, t);
+
+  vsdm::PrepareOptions po;
+  po.structures = {{12}, {51}};
+  po.repair.max_share = share;
+  if (chords == 0) po.chords.reset();
+  else po.chords = chords == 1 ? vsdm::ChordSides::Outer : vsdm::ChordSides::Both;
+  const TetMesh input = m;
+  const vsdm::PrepareResult r = vsdm::prepare_mesh(m, po);
+  if (r.ok()) {
+    if (non_positive) fail("a mesh with a non-positive tet was prepared");
+    const std::string v = vsdm::test::prepare_violation(input, m, r, po.structures);
+    if (!v.empty()) fail(v);
+    return 0;
+  }
+  if (m.points != input.points || m.tets != input.tets || m.labels != input.labels) fail("a refusal changed the mesh");
+  if ((r.refusal == vsdm::PrepareRefusal::NonPositive) != non_positive)
+    fail("refused as non-positive: " + std::string(non_positive ? "no" : "yes") + " (" + r.reason + ")");
+  if (r.refusal == vsdm::PrepareRefusal::MissingLabel) {
+    const bool has12 = std::count(input.labels.begin(), input.labels.end(), 12) > 0;
+    const bool has51 = std::count(input.labels.begin(), input.labels.end(), 51) > 0;
+    if (has12 && has51) fail("refused for a missing label that is there");
+    return 0;
+  }
+  if (r.refusal == vsdm::PrepareRefusal::StructureRepair && r.reason.find("budget") != std::string::npos) {
+    po.repair.max_share = 1e300;
+    TetMesh again = input;
+    const vsdm::PrepareResult r2 = vsdm::prepare_mesh(again, po);
+    if (!r2.ok() && r2.reason.find("nothing would be left") == std::string::npos)
+      fail("refused over the budget, and without a budget: " + r2.reason);
+    if (r2.ok()) {
+      const std::string v = vsdm::test::prepare_violation(input, again, r2, po.structures);
+      if (!v.empty()) fail(v);
+    }
+    return 0;
+  }
+  if (r.refusal == vsdm::PrepareRefusal::NotMappable) fail("prepared but not mappable: " + r.reason);
+  if (r.refusal == vsdm::PrepareRefusal::InvalidMesh || r.refusal == vsdm::PrepareRefusal::NotABall ||
+      r.refusal == vsdm::PrepareRefusal::NotOrientable)
+    fail("a Kuhn cube refused as " + std::string(to_string(r.refusal)) + ": " + r.reason);
+  return 0;
+}
