@@ -115,16 +115,18 @@ std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector
   progress(std::string("splitting the ") + which + " chords of " + std::to_string(structures.size()) + " structures" +
            (options.boundary ? " and of the outer boundary" : ""));
   const auto t0 = std::chrono::steady_clock::now();
-  const ChordSplitResult r = split_chords(mesh, structures, options);
+  ChordSplitOptions o = options;
+  if (!o.progress) o.progress = [&](const std::string& s) { progress("  " + s); };
+  const ChordSplitResult r = split_chords(mesh, structures, o);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return chord_report(r, structures, options, ms, j);
 }
 
 std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
                                     ChordSides sides, JsonWriter& j, const Progress& progress) {
-  ChordSplitOptions o;
-  o.sides = sides;
-  return split_chords_for_output(mesh, structures, o, j, progress);
+  ChordSplitOptions options;
+  options.sides = sides;
+  return split_chords_for_output(mesh, structures, options, j, progress);
 }
 
 void check_mesh_paths(const std::string& in, const std::string& out, const std::optional<std::string>& report) {

@@ -266,6 +266,10 @@ ChordSplitResult split_chords(TetMesh& mesh, const std::vector<std::vector<std::
                               const ChordSplitOptions& options) {
   ChordSplitResult r;
   const bool both = options.sides == ChordSides::Both;
+  const auto progress = [&](const std::string& s) {
+    if (options.progress) options.progress(s);
+  };
+  progress("finding the chords");
   r.before = find_chords(mesh, MeshTopology::build(mesh), structures, options.boundary);
   Splitter splitter(mesh);
 
@@ -283,6 +287,7 @@ ChordSplitResult split_chords(TetMesh& mesh, const std::vector<std::vector<std::
   }
   add(r.before.boundary);
   add(r.before.bridges);
+  progress("splitting " + std::to_string(todo.size()) + " chords at their midpoints");
   for (const auto& [a, b] : todo) {
     if (splitter.split({a, b}, edge_candidates(mesh.points[a], mesh.points[b]), r.tets_added))
       ++r.split;
@@ -294,6 +299,7 @@ ChordSplitResult split_chords(TetMesh& mesh, const std::vector<std::vector<std::
   // 2. Tets still without a free vertex: no chord is left, so every edge
   // is a surface edge; one face at least is not a surface face (unless the
   // tet is a whole structure: then it is split at an inner point).
+  progress("a free vertex for every tet left without one");
   const MeshTopology topo = MeshTopology::build(mesh);
   const std::size_t nv = mesh.points.size();
   const SurfaceMarks marks(mesh, topo, structures, options.boundary);
@@ -340,6 +346,7 @@ ChordSplitResult split_chords(TetMesh& mesh, const std::vector<std::vector<std::
     if (!done) r.refused_tets.push_back(static_cast<std::int32_t>(t));
   }
   r.vertices_added = r.split + r.faces_split + r.tets_split;
+  progress("counting the chords left");
   r.after = find_chords(mesh, MeshTopology::build(mesh), structures, options.boundary);
   return r;
 }

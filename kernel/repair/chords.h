@@ -52,6 +52,8 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "kernel/mesh/tet_mesh.h"
@@ -107,6 +109,8 @@ struct ChordSplitOptions {
   /// tet with four constrained vertices, of any surfaces, gets a free
   /// vertex. false: the structures alone, as vsdm mesh-image does.
   bool boundary = false;
+  /// Called with a short line as each step starts (may be empty).
+  std::function<void(const std::string&)> progress;
 };
 
 struct ChordSplitResult {

@@ -100,7 +100,9 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
   auto t0 = Clock::now();
   {
     const MeshTopology topo = MeshTopology::build(work);
-    r.structures = repair_structures(work, topo, options.structures, options.repair);
+    StructureRepairOptions ro = options.repair;
+    if (!ro.progress) ro.progress = progress;
+    r.structures = repair_structures(work, topo, options.structures, ro);
   }
   r.repair_seconds = since(t0);
   if (!r.structures.applied()) return refuse(PrepareRefusal::StructureRepair, r.structures.refused);
@@ -111,6 +113,7 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
     ChordSplitOptions co;
     co.sides = *options.chords;
     co.boundary = true;
+    co.progress = progress;
     t0 = Clock::now();
     r.chords = split_chords(work, options.structures, co);
     r.chords_seconds = since(t0);

@@ -220,6 +220,10 @@ class Repair {
   double max_volume_ = 0;
   bool boundary_sphere_ = false;
   std::vector<std::string> notes_;
+
+  void progress(const std::string& line) const {
+    if (opt_.progress) opt_.progress(line);
+  }
 };
 
 std::vector<std::int32_t> Repair::depth_from(const Ids& sources, const Flags& through) const {
@@ -317,8 +321,7 @@ Flags Repair::local_repair(const Flags& in, const Flags& may_fill, bool fill) co
   for (int pass = 0; pass < 4; ++pass) {
     bool changed = false;
     Flags seen(mesh_.points.size(), 0);
-    for (std::size_t t = 0; t < cur.size(); ++t) {
-      if (!cur[t]) continue;
+    for (const std::int32_t t : members(cur)) {
       for (const std::int32_t v : mesh_.tets[t]) {
         if (seen[v]) continue;
         seen[v] = 1;
@@ -449,6 +452,7 @@ void Repair::topology(std::size_t k) {
   const StructureFacts before = counter_(tets, in, other);
   if (before.valid() || tets.empty()) return;
   const std::string name = "structure " + label_text(structures_[k]);
+  progress(name + ": " + std::to_string(before.defects) + " defects: growing balls inside and outside");
 
   // The cut: what a ball grown inside cannot take.
   const Flags cut_ball = grow_inside(in);
@@ -510,6 +514,7 @@ void Repair::topology(std::size_t k) {
     return x.cost != y.cost ? x.cost < y.cost : x.tets.front() < y.tets.front();
   });
   if (pieces.size() > opt_.max_pieces) pieces.resize(opt_.max_pieces);
+  progress(name + ": trying " + std::to_string(pieces.size()) + " pieces of the cut and the fill");
 
   Ids universe = tets;
   for (const Ids& p : fill_pieces) universe.insert(universe.end(), p.begin(), p.end());
@@ -576,10 +581,14 @@ void Repair::topology(std::size_t k) {
   for (Result& x : results)
     if (x.changed == 0)
       for (std::size_t t = 0; t < x.in.size(); ++t) x.changed += x.in[t] != in[t];
-  std::string found = std::to_string(before.tet_components) + " pieces, " + std::to_string(before.surface_components) +
-                      " surface components, Euler characteristic " + std::to_string(before.euler) + ", " +
-                      std::to_string(before.nonmanifold_edges) + " non-manifold edges and " +
-                      std::to_string(before.nonmanifold_vertices) + " vertices";
+  const auto count = [](std::size_t n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+  };
+  std::string found = count(before.tet_components, "piece", "pieces") + ", " +
+                      count(before.surface_components, "surface component", "surface components") +
+                      ", Euler characteristic " + std::to_string(before.euler) + ", " +
+                      count(before.nonmanifold_edges, "non-manifold edge", "non-manifold edges") + " and " +
+                      count(before.nonmanifold_vertices, "non-manifold vertex", "non-manifold vertices");
   if (results.empty()) {
     notes_.push_back(name + ": " + found + "; no repair found");
     return;
@@ -676,6 +685,7 @@ StructureRepairResult Repair::run() {
   for (std::size_t k = 0; k < ns; ++k) r.before.push_back(facts(k));
   const bool all_valid = std::all_of(r.before.begin(), r.before.end(), [](const StructureFacts& f) { return f.valid(); });
   if (!all_valid) {
+    progress("structures touching the boundary or each other");
     outer_contact();
     structure_contact();
     for (std::size_t k = 0; k < ns; ++k) topology(k);

@@ -46,6 +46,7 @@
 // than max_share (moved in plus moved out, over its volume before).
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,8 @@ struct StructureRepairOptions {
   /// At most this many pieces of the cut and the fill are tried one by
   /// one per structure (the cheapest); beyond, the pure cut or fill.
   std::size_t max_pieces = 200;
+  /// Called with a short line as each phase starts (may be empty).
+  std::function<void(const std::string&)> progress;
 };
 
 struct StructureRepairResult {
