@@ -169,3 +169,28 @@ TEST_CASE("prepare refuses bad input clearly and writes nothing", "[cli][prepare
     CHECK(r.status == 5);
   }
 }
+
+TEST_CASE("map names vsdm prepare for what prepare repairs", "[cli][prepare]") {
+  TempDir d;
+  std::ofstream(d / "ball.json") << R"({"outer": {"type": "sphere", "center": [0, 0, 0], "radius": 1},
+    "inner": [{"label": 12, "shape": "auto"}]})";
+  std::int32_t island = -1;
+  vsdm::TetMesh m = island_model(island);  // mirrored, with an island
+  vsdm::TetMesh mirrored = m;
+  mirrored.labels[island] = 1;
+  vsdm::write_mesh(d / "mirrored.mesh", mirrored);
+  for (std::size_t t = 0; t < m.tets.size(); ++t) vsdm::flip_tet(m, t);  // positive again, with the island
+  vsdm::write_mesh(d / "island.mesh", m);
+  m.labels[island] = 1;
+  vsdm::flip_tet(m, 3);
+  vsdm::write_mesh(d / "mixed.mesh", m);
+  for (const auto& [file, text] : {std::pair<std::string, std::string>{"mirrored.mesh", "mirrored; vsdm prepare reorients it"},
+                                   {"island.mesh", "vsdm prepare repairs the structures' surfaces"},
+                                   {"mixed.mesh", "vsdm prepare makes the vertex order consistent"}}) {
+    const Run r = run("map " + (d / file) + " --target " + (d / "ball.json") + " -o " + (d / "o.mesh"));
+    INFO(r.output);
+    CHECK(r.status == 3);
+    CHECK(r.output.find(text) != std::string::npos);
+    CHECK(!fs::exists(d / "o.mesh"));
+  }
+}
