@@ -37,7 +37,7 @@ ROOMS = {
     'kernel/mesh': 'mesh model, topology, validation',
     'kernel/exact': 'exact predicates, census',
     'kernel/link': 'star-shapedness, kernel regions, exact LP',
-    'kernel/repair': 'vertex order, chords',
+    'kernel/repair': 'vertex order, chords, structure repairs',
     'kernel/generate': 'Kuhn cube meshes (tests, bench)',
 }
 
