@@ -22,28 +22,39 @@ bool in_set(const std::vector<std::int32_t>& labels, std::int32_t l) {
   return std::find(labels.begin(), labels.end(), l) != labels.end();
 }
 
-std::uint64_t face_key(std::array<std::int32_t, 3> f, std::size_t nv) {
+// A face as its sorted vertex triple (a key that cannot collide, whatever
+// the number of vertices), and its hash.
+using FaceKey = std::array<std::int32_t, 3>;
+
+FaceKey face_key(FaceKey f) {
   std::sort(f.begin(), f.end());
-  return (static_cast<std::uint64_t>(f[0]) * nv + static_cast<std::uint64_t>(f[1])) * nv +
-         static_cast<std::uint64_t>(f[2]);
+  return f;
 }
+
+struct FaceHash {
+  std::size_t operator()(const FaceKey& f) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const std::int32_t v : f) h = (h ^ static_cast<std::uint32_t>(v)) * 1099511628211ull;
+    return static_cast<std::size_t>(h);
+  }
+};
 
 // Which constrained surfaces each vertex lies on: bit 0 the outer boundary
 // (when asked for), bit k + 1 structure k. And the edges and faces of every
 // surface, which are never chords or split faces.
 struct SurfaceMarks {
   std::vector<std::uint64_t> on;
-  std::unordered_set<std::uint64_t> edges, faces;
+  std::unordered_set<std::uint64_t> edges;
+  std::unordered_set<FaceKey, FaceHash> faces;
   std::vector<std::vector<Triangle>> structure_surfaces;
 
   SurfaceMarks(const TetMesh& mesh, const MeshTopology& topo, const std::vector<std::vector<std::int32_t>>& structures,
                bool boundary)
       : on(mesh.points.size(), 0) {
     if (structures.size() > 63) throw std::invalid_argument("find_chords: more than 63 structures");
-    const std::size_t nv = mesh.points.size();
     const auto add = [&](const Triangle& t, std::uint64_t bit) {
       for (int i = 0; i < 3; ++i) edges.insert(edge_key(t[i], t[(i + 1) % 3]));
-      faces.insert(face_key(t, nv));
+      faces.insert(face_key(t));
       for (const std::int32_t v : t) on[v] |= bit;
     };
     for (const Triangle& t : topo.boundary_triangles()) add(t, boundary ? 1 : 0);
@@ -327,7 +338,7 @@ ChordSplitResult split_chords(TetMesh& mesh, const std::vector<std::vector<std::
     std::vector<std::pair<double, int>> faces;
     for (int i = 0; i < 4; ++i) {
       const std::array<std::int32_t, 3> f{q[kFaceOpposite[i][0]], q[kFaceOpposite[i][1]], q[kFaceOpposite[i][2]]};
-      if (marks.faces.count(face_key(f, nv))) continue;
+      if (marks.faces.count(face_key(f))) continue;
       faces.push_back({-area2_approx(mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]]), i});
     }
     std::sort(faces.begin(), faces.end());

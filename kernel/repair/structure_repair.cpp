@@ -416,10 +416,13 @@ void Repair::structure_contact() {
         for (const std::int32_t i : la)
           for (const std::int32_t j : lb) edges.push_back({i, j});
       }
-      // Integer weights for an exact flow: the volume on a 2^40 scale, plus
-      // one so that among equal volumes fewer tets win.
+      // Integer weights for an exact flow: the volume on a 2^40 scale (less
+      // for huge contacts, so that the total stays below 2^61), plus one so
+      // that among equal volumes fewer tets win.
+      const double scale =
+          std::min(1099511627776.0, 2305843009213693952.0 / static_cast<double>(left_tets.size() + right_tets.size() + 1));
       const auto weight = [&](std::int32_t t) {
-        return static_cast<std::int64_t>(std::llround(volume_[t] / max_volume_ * 1099511627776.0)) + 1;
+        return static_cast<std::int64_t>(std::llround(volume_[t] / max_volume_ * scale)) + 1;
       };
       std::vector<std::int64_t> lw, rw;
       for (const std::int32_t t : left_tets) lw.push_back(weight(t));
