@@ -22,6 +22,7 @@ add_library(vsdm_kernel
   repair/chords.cpp
   repair/ball_growth.cpp
   repair/vertex_cover.cpp
+  repair/structure_facts.cpp
   repair/structure_repair.cpp
   repair/prepare.cpp
 )

@@ -34,6 +34,7 @@ add_executable(test_kernel
   kernel/repair/chords.cpp
   kernel/repair/ball_growth.cpp
   kernel/repair/vertex_cover.cpp
+  kernel/repair/structure_facts.cpp
   kernel/repair/structure_repair.cpp
   kernel/repair/prepare.cpp
 )

@@ -25,11 +25,8 @@ const char* to_string(RepairCause c) {
   return "?";
 }
 
-bool StructureFacts::valid() const { return tets > 0 && defects == 0; }
-
 namespace {
 
-constexpr std::size_t kEmpty = std::numeric_limits<std::size_t>::max() / 4;
 using Flags = std::vector<std::uint8_t>;
 using Ids = std::vector<std::int32_t>;
 
@@ -49,68 +46,6 @@ std::string volume_text(double v) {
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
 }
-
-// The facts of a set of tets (ids in `tets`, flags in `in`), in time linear
-// in the set: the scratch maps are reset after each use.
-class FactsCounter {
- public:
-  FactsCounter(const TetMesh& mesh, const MeshTopology& topo)
-      : mesh_(mesh), topo_(topo), local_tet_(mesh.tets.size(), -1), local_vertex_(mesh.points.size(), -1) {}
-
-  /// other_vertex[v]: v lies in a tet of another structure.
-  StructureFacts operator()(const Ids& tets, const Flags& in, const Flags& other_vertex) {
-    StructureFacts f;
-    f.tets = tets.size();
-    if (tets.empty()) {
-      f.defects = kEmpty;
-      return f;
-    }
-    for (std::size_t i = 0; i < tets.size(); ++i) local_tet_[tets[i]] = static_cast<std::int32_t>(i);
-    UnionFind uf(tets.size());
-    std::size_t components = tets.size();
-    std::vector<Triangle> tris;
-    Ids verts;
-    for (const std::int32_t t : tets) {
-      f.volume += tet_volume(mesh_, t);
-      const Tet& q = mesh_.tets[t];
-      for (const std::int32_t v : q)
-        if (local_vertex_[v] < 0) {
-          local_vertex_[v] = static_cast<std::int32_t>(verts.size());
-          verts.push_back(v);
-          f.outer_contact += topo_.on_boundary(v);
-          f.structure_contact += other_vertex[v] != 0;
-        }
-      for (int i = 0; i < 4; ++i) {
-        const std::int32_t u = topo_.neighbor(static_cast<std::size_t>(t), i);
-        if (u >= 0 && in[u]) {
-          components -= uf.unite(local_tet_[t], local_tet_[u]);
-          continue;
-        }
-        const int* o = kFaceOpposite[i];
-        tris.push_back({local_vertex_[q[o[0]]], local_vertex_[q[o[1]]], local_vertex_[q[o[2]]]});
-      }
-    }
-    for (const std::int32_t t : tets) local_tet_[t] = -1;
-    for (const std::int32_t v : verts) local_vertex_[v] = -1;
-    const SurfaceTopology s = analyze_surface(tris);
-    f.tet_components = components;
-    f.surface_components = s.components.size();
-    f.euler = s.euler();
-    f.nonmanifold_edges = s.nonmanifold_edges;
-    f.nonmanifold_vertices = s.nonmanifold_vertices;
-    std::size_t d = s.nonmanifold_edges + s.nonmanifold_vertices + s.boundary_edges + s.misoriented_edges +
-                    (components - 1) + (s.components.empty() ? 1 : s.components.size() - 1) + f.outer_contact +
-                    f.structure_contact;
-    for (const SurfaceComponent& c : s.components) d += static_cast<std::size_t>(std::llabs(2 - c.euler));
-    f.defects = d;
-    return f;
-  }
-
- private:
-  const TetMesh& mesh_;
-  const MeshTopology& topo_;
-  Ids local_tet_, local_vertex_;
-};
 
 // Groups of a set's tets (ascending ids, flagged in `in`) connected through
 // shared vertices, each ascending, ordered by their smallest tet.
@@ -212,7 +147,7 @@ class Repair {
   const MeshTopology& topo_;
   const std::vector<std::vector<std::int32_t>>& structures_;
   const StructureRepairOptions& opt_;
-  FactsCounter counter_;
+  StructureFactsCounter counter_;
   std::unordered_map<std::int32_t, std::int32_t> structure_of_label_;
   std::vector<std::int32_t> owner_, original_;  // structure index per tet, -1 outside all
   std::vector<RepairCause> cause_;              // why a tet's owner last changed
@@ -755,27 +690,6 @@ StructureRepairResult Repair::run() {
 }
 
 }  // namespace
-
-StructureFacts structure_facts(const TetMesh& mesh, const MeshTopology& topo,
-                               const std::vector<std::vector<std::int32_t>>& structures, std::size_t k) {
-  const auto in_set = [&](std::size_t s, std::int32_t l) {
-    return std::find(structures[s].begin(), structures[s].end(), l) != structures[s].end();
-  };
-  Flags in(mesh.tets.size(), 0), other(mesh.points.size(), 0);
-  Ids tets;
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-    if (in_set(k, mesh.labels[t])) {
-      in[t] = 1;
-      tets.push_back(static_cast<std::int32_t>(t));
-      continue;
-    }
-    for (std::size_t s = 0; s < structures.size(); ++s)
-      if (s != k && in_set(s, mesh.labels[t]))
-        for (const std::int32_t v : mesh.tets[t]) other[v] = 1;
-  }
-  FactsCounter counter(mesh, topo);
-  return counter(tets, in, other);
-}
 
 StructureRepairResult repair_structures(TetMesh& mesh, const MeshTopology& topo,
                                         const std::vector<std::vector<std::int32_t>>& structures,

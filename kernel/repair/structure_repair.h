@@ -39,7 +39,7 @@
 //    fill: at a self-contact along an edge, the lighter side at each end).
 //    Of the five results the valid one that moves the least volume is kept.
 //
-// Each phase is re-checked by the facts below (the surface's components,
+// Each phase is re-checked by the facts of structure_facts.h (the surface's components,
 // Euler characteristic and non-manifold edges and vertices, via
 // surface_topology.h), and the result must be valid for every structure.
 // Refused, with nothing changed, when a label's volume would change by more
@@ -52,27 +52,9 @@
 
 #include "kernel/mesh/tet_mesh.h"
 #include "kernel/mesh/topology.h"
+#include "kernel/repair/structure_facts.h"
 
 namespace vsdm {
-
-/// What a structure looks like, as vSDM needs it.
-struct StructureFacts {
-  std::size_t tets = 0;
-  double volume = 0;                    ///< binary64 sum, information only
-  std::size_t tet_components = 0;       ///< connected through faces
-  std::size_t surface_components = 0;   ///< connected through vertices
-  std::int64_t euler = 0;               ///< of the whole surface
-  std::size_t nonmanifold_edges = 0;    ///< edges of the surface in 4+ of its triangles
-  std::size_t nonmanifold_vertices = 0; ///< surface vertices whose triangles form 2+ fans
-  std::size_t outer_contact = 0;        ///< its vertices on the outer boundary
-  std::size_t structure_contact = 0;    ///< its vertices in a tet of another structure
-  /// A count of defects, 0 for a ball strictly inside: non-manifold edges
-  /// and vertices, extra components, |2 - chi| of each surface component,
-  /// and contact vertices (huge for an empty structure).
-  std::size_t defects = 0;
-  /// One ball strictly inside, touching no other structure.
-  bool valid() const;
-};
 
 enum class RepairCause : std::int8_t {
   OuterContact,      ///< phase 1: a structure tet with a vertex on the boundary
@@ -119,10 +101,6 @@ struct StructureRepairResult {
   std::string refused;
   bool applied() const { return refused.empty(); }
 };
-
-/// Facts of structure k (labels structures[k]) under the mesh's labels.
-StructureFacts structure_facts(const TetMesh& mesh, const MeshTopology& topo,
-                               const std::vector<std::vector<std::int32_t>>& structures, std::size_t k);
 
 /// Repairs every structure's surface by relabelling (the phases above) and
 /// writes the new labels into mesh.labels, unless refused. The mesh must be
