@@ -87,6 +87,21 @@ std::vector<CommandSpec> make_specs() {
        "structure has a free vertex; writes and certifies OUT as mesh-image does.",
        {kInner,
         {"chords", "both|outer", "which chords: inner and outer (default), or outer only"},
+        {"boundary", nullptr, "the outer boundary's chords too, and the tets with four boundary vertices"},
+        kReport,
+        kMaxIds,
+        kQuiet}},
+      {"prepare", "IN OUT [options]", "make a labelled tet mesh made elsewhere mappable by vsdm map",
+       "Changes as little as it can and reports every change: the vertex order made consistent and positive, each "
+       "--inner structure's surface repaired by relabelling the fewest tets (non-manifold edges and vertices, pieces, "
+       "handles, cavities, contact with the boundary or another structure), then the chords of the structures and "
+       "of the outer boundary split; written, read back and certified as mesh-image does; nothing written when "
+       "refused (docs/prepare.md).",
+       {kInner,
+        {"max-relabel-share", "S", "the largest share of any label's volume the repairs may relabel, 0 to 1 "
+                                   "(default 0.01)"},
+        {"chords", "both|outer|none", "both: the structures' inner and outer chords and the boundary's (default); "
+                                      "outer: not the structures' inner chords; none: no split"},
         kReport,
         kMaxIds,
         kQuiet}},

@@ -23,7 +23,8 @@ constexpr Command kCommands[] = {
     {"check", vsdm::cli::run_check},           {"convert", vsdm::cli::run_convert},
     {"generate", vsdm::cli::run_generate},     {"untangle", vsdm::cli::run_untangle},
     {"mesh-image", vsdm::cli::run_mesh_image}, {"phantom", vsdm::cli::run_phantom},
-    {"split-chords", vsdm::cli::run_split_chords}, {"demo", vsdm::cli::run_demo},
+    {"split-chords", vsdm::cli::run_split_chords}, {"prepare", vsdm::cli::run_prepare},
+    {"demo", vsdm::cli::run_demo},
     {"map-surface", vsdm::cli::run_map_surface}, {"map", vsdm::cli::run_map},
 };
 

@@ -34,6 +34,11 @@ add_executable(test_kernel
   kernel/link/kernel_polytope.cpp
   kernel/repair/reorient.cpp
   kernel/repair/chords.cpp
+  kernel/repair/ball_growth.cpp
+  kernel/repair/vertex_cover.cpp
+  kernel/repair/structure_facts.cpp
+  kernel/repair/structure_repair.cpp
+  kernel/repair/prepare.cpp
 )
 target_link_libraries(test_kernel PRIVATE vsdm_test_main vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 catch_discover_tests(test_kernel EXTRA_ARGS --warn NoTests)
@@ -105,6 +110,7 @@ add_executable(test_cli
   cli/map.cpp
   cli/mesh_image.cpp
   cli/quality.cpp
+  cli/prepare.cpp
 )
 target_link_libraries(test_cli PRIVATE vsdm_test_main vsdm_io ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_compile_definitions(test_cli PRIVATE VSDM_EXE="$<TARGET_FILE:vsdm>")
