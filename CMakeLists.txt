@@ -22,6 +22,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No fused multiply-add contraction: the inline orientation filter
+# (kernel/exact/orientation_filter.h) uses CGAL's error bound, which holds
+# for separately rounded products and sums.
+add_compile_options(-ffp-contract=off)
 
 # Generated version header, so the report names the exact tool version.
 configure_file(${CMAKE_SOURCE_DIR}/cli/version.h.in ${CMAKE_BINARY_DIR}/generated/vsdm_version.h @ONLY)

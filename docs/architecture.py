@@ -39,6 +39,7 @@ ROOMS = {
     'kernel/link': 'star-shapedness, kernel regions, exact LP',
     'kernel/repair': 'vertex order, chords',
     'kernel/generate': 'Kuhn cube meshes (tests, bench)',
+    'kernel/parallel': 'thread pool, ordered sums',
 }
 
 

@@ -1,5 +1,8 @@
 // Differential libFuzzer harness for the exact layer: vsdm::orientation,
-// vsdm::tet_orientation and vsdm::exact_census (both overloads) against an
+// vsdm::tet_orientation, the inline filter (orientation_estimate never
+// claims a wrong sign, filtered_orientation is exact) and vsdm::exact_census
+// (all overloads; the pooled one on 1 and 3 threads equals the plain one
+// field for field) against an
 // exact rational evaluation of det(b-a, c-a, d-a) with GMP's mpq (every finite
 // binary64 converts to an mpq exactly, so the oracle is exact by
 // construction and shares no code with CGAL's filters).
@@ -32,8 +35,10 @@
 
 #include "kernel/exact/census.h"
 #include "kernel/exact/orientation.h"
+#include "kernel/exact/orientation_filter.h"
 #include "kernel/exact/sign.h"
 #include "kernel/mesh/tet_mesh.h"
+#include "kernel/parallel/thread_pool.h"
 
 namespace {
 
@@ -286,6 +291,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_sign("orientation(b,c,a,d)", vsdm::orientation(b, c, a, d), exact[t], where);
     check_sign("orientation(d,c,b,a)", vsdm::orientation(d, c, b, a), exact[t], where);
     check_sign("orientation(a,b,d,c)", vsdm::orientation(a, b, d, c), vsdm::opposite(exact[t]), where);
+    // The inline filter: where it claims a sign, it is the exact one.
+    const vsdm::OrientationEstimate e = vsdm::orientation_estimate(a, b, c, d);
+    if (e.certain) check_sign("orientation_estimate", e.sign, exact[t], where);
+    const vsdm::OrientationEstimate f = vsdm::orientation_estimate(b, a, c, d);
+    if (f.certain) check_sign("orientation_estimate(b,a,c,d)", f.sign, vsdm::opposite(exact[t]), where);
+    check_sign("filtered_orientation", vsdm::filtered_orientation(a, b, c, d), exact[t], where);
+    check_sign("filtered_orientation(c,d,a,b)", vsdm::filtered_orientation(c, d, a, b), exact[t], where);
   }
 
   std::vector<std::int32_t> all(num_tets);
@@ -293,6 +305,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const vsdm::Census census = vsdm::exact_census(mesh);
   if (census.total() != num_tets) fail("census total differs from the number of tets");
   check_census("exact_census(mesh)", census, all, exact);
+  // The pooled census, chunked over threads: the same census, field for field.
+  for (const unsigned threads : {1u, 3u}) {
+    vsdm::ThreadPool pool(threads);
+    const vsdm::Census pc = vsdm::exact_census(mesh, pool);
+    if (pc.positive != census.positive || pc.zero != census.zero || pc.negative != census.negative ||
+        pc.zero_ids != census.zero_ids || pc.negative_ids != census.negative_ids ||
+        pc.min_abs_volume_tet != census.min_abs_volume_tet || !(pc.min_abs_volume == census.min_abs_volume))
+      fail("exact_census(mesh, pool) on " + std::to_string(threads) + " threads differs from exact_census(mesh)");
+  }
 
   // The listed-tets overload, on a subset given in descending order (its id
   // lists must still come out ascending).

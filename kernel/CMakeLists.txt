@@ -7,6 +7,7 @@ add_library(vsdm_kernel
   mesh/topology.cpp
   mesh/surface_topology.cpp
   mesh/validation.cpp
+  mesh/vertex_colouring.cpp
   # exact/: exact predicates and the census
   exact/orientation.cpp         # CGAL
   exact/census.cpp              # CGAL
@@ -15,6 +16,8 @@ add_library(vsdm_kernel
   link/link_kernel.cpp
   link/exact_lp.cpp             # CGAL (QP solver, exact)
   link/kernel_polytope.cpp
+  # parallel/: the thread pool of the loops that are embarrassingly parallel
+  parallel/thread_pool.cpp
   # generate/: Kuhn cube meshes (vsdm generate, tests, benchmarks)
   generate/cube_mesh.cpp
   # repair/: vertex order, chords (connectivity vSDM needs)
@@ -22,4 +25,4 @@ add_library(vsdm_kernel
   repair/chords.cpp
 )
 target_include_directories(vsdm_kernel PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(vsdm_kernel PRIVATE CGAL::CGAL)
+target_link_libraries(vsdm_kernel PUBLIC Threads::Threads PRIVATE CGAL::CGAL)

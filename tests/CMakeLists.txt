@@ -24,9 +24,12 @@ add_executable(test_kernel
   kernel/mesh/topology.cpp
   kernel/mesh/surface_topology.cpp
   kernel/mesh/validation.cpp
+  kernel/mesh/vertex_colouring.cpp
+  kernel/parallel/thread_pool.cpp
   kernel/generate/cube_mesh.cpp
   kernel/exact/orientation.cpp
   kernel/exact/census.cpp
+  kernel/exact/orientation_filter.cpp
   kernel/link/link_kernel.cpp
   kernel/link/exact_lp.cpp
   kernel/link/kernel_polytope.cpp

@@ -11,21 +11,25 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include "kernel/exact/orientation.h"
+#include "kernel/parallel/thread_pool.h"
 
 namespace vsdm {
 namespace {
 
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 
+void check_mesh(const TetMesh& mesh) {
+  if (mesh.labels.size() != mesh.tets.size() && !mesh.labels.empty())
+    throw std::invalid_argument("exact_census: labels and tets differ in size");
+  for (const Point3& p : mesh.points)
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw std::invalid_argument("exact_census: non-finite coordinate");
+}
+
+// Builds the census of the tets added (the mesh checked by the caller).
 class CensusBuilder {
  public:
-  explicit CensusBuilder(const TetMesh& mesh) : mesh_(mesh) {
-    if (mesh.labels.size() != mesh.tets.size() && !mesh.labels.empty())
-      throw std::invalid_argument("exact_census: labels and tets differ in size");
-    for (const Point3& p : mesh.points)
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-        throw std::invalid_argument("exact_census: non-finite coordinate");
-  }
+  explicit CensusBuilder(const TetMesh& mesh) : mesh_(mesh) {}
 
   void add(std::size_t t) {
     const Tet& k = mesh_.tets[t];
@@ -69,12 +73,40 @@ class CensusBuilder {
 }  // namespace
 
 Census exact_census(const TetMesh& mesh) {
+  check_mesh(mesh);
   CensusBuilder b(mesh);
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) b.add(t);
   return b.take();
 }
 
+Census exact_census(const TetMesh& mesh, ThreadPool& pool) {
+  check_mesh(mesh);
+  const std::size_t grain = 1 << 16;
+  std::vector<Census> part(ThreadPool::chunk_count(mesh.tets.size(), grain));
+  pool.for_chunks(mesh.tets.size(), grain, [&](std::size_t begin, std::size_t end) {
+    CensusBuilder b(mesh);
+    for (std::size_t t = begin; t < end; ++t) b.add(t);
+    part[begin / grain] = b.take();
+  });
+  // Merged in chunk order: ids stay ascending, and the smallest volume is
+  // the first one in tet order, as in the loop above.
+  Census c;
+  for (Census& p : part) {
+    c.positive += p.positive;
+    c.zero += p.zero;
+    c.negative += p.negative;
+    c.zero_ids.insert(c.zero_ids.end(), p.zero_ids.begin(), p.zero_ids.end());
+    c.negative_ids.insert(c.negative_ids.end(), p.negative_ids.begin(), p.negative_ids.end());
+    if (p.min_abs_volume_tet >= 0 && (c.min_abs_volume_tet < 0 || p.min_abs_volume < c.min_abs_volume)) {
+      c.min_abs_volume = p.min_abs_volume;
+      c.min_abs_volume_tet = p.min_abs_volume_tet;
+    }
+  }
+  return c;
+}
+
 Census exact_census(const TetMesh& mesh, const std::vector<std::int32_t>& tet_ids) {
+  check_mesh(mesh);
   CensusBuilder b(mesh);
   for (std::int32_t t : tet_ids) {
     if (t < 0 || static_cast<std::size_t>(t) >= mesh.tets.size())

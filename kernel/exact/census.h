@@ -10,6 +10,8 @@
 
 namespace vsdm {
 
+class ThreadPool;
+
 struct Census {
   std::size_t positive = 0;
   std::size_t zero = 0;       ///< degenerate (flat) tets: never "not inverted"
@@ -32,6 +34,10 @@ struct Census {
 /// Exact census of all tets. Every index must be in range (validate first);
 /// std::invalid_argument otherwise, and for non-finite coordinates.
 Census exact_census(const TetMesh& mesh);
+
+/// The same census with the tets split over the pool's threads: the same
+/// result, field for field, for any number of threads.
+Census exact_census(const TetMesh& mesh, ThreadPool& pool);
 
 /// Exact census of the listed tets only (for the tets touched by a move).
 Census exact_census(const TetMesh& mesh, const std::vector<std::int32_t>& tet_ids);

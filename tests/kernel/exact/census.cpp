@@ -9,6 +9,7 @@
 
 #include "tests/support/exact_oracle.h"
 #include "kernel/generate/cube_mesh.h"
+#include "kernel/parallel/thread_pool.h"
 
 using vsdm::Census;
 using vsdm::TetMesh;
@@ -147,4 +148,32 @@ TEST_CASE("census of a subset and contract violations", "[census]") {
   m.tets[0][0] = 0;
   m.points[0][1] = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(vsdm::exact_census(m), std::invalid_argument);
+}
+
+TEST_CASE("the pooled census equals the plain one on any number of threads", "[census]") {
+  // Enough tets for several chunks of the pooled census (65,536 tets each),
+  // jittered so that some invert, and flat ones made on purpose.
+  vsdm::CubeMeshOptions o;
+  o.n = 30;  // 162,000 tets: three chunks
+  o.jitter = 0.32;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  for (const std::size_t t : {5u, 70000u, 140000u}) {
+    const vsdm::Tet k = m.tets[t];
+    for (int i = 0; i < 3; ++i) m.points[k[3]][i] = m.points[k[0]][i] + m.points[k[1]][i] - m.points[k[2]][i];
+  }
+  const Census plain = vsdm::exact_census(m), want = oracle_census(m);
+  REQUIRE(plain.negative_ids == want.negative_ids);
+  REQUIRE(plain.zero_ids == want.zero_ids);
+  CHECK(plain.negative > 0);
+  for (const unsigned threads : {1u, 2u, 4u}) {
+    vsdm::ThreadPool pool(threads);
+    const Census c = vsdm::exact_census(m, pool);
+    CHECK(c.positive == plain.positive);
+    CHECK(c.zero == plain.zero);
+    CHECK(c.negative == plain.negative);
+    CHECK(c.zero_ids == plain.zero_ids);
+    CHECK(c.negative_ids == plain.negative_ids);
+    CHECK(c.min_abs_volume_tet == plain.min_abs_volume_tet);
+    CHECK(c.min_abs_volume == plain.min_abs_volume);
+  }
 }
