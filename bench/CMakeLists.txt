@@ -19,3 +19,7 @@ target_link_libraries(bench_msdm PRIVATE vsdm_mapping)
 # vSDM end to end on the phantom (issue 6's paper-scale target).
 add_executable(bench_vsdm bench_vsdm.cpp)
 target_link_libraries(bench_vsdm PRIVATE vsdm_mapping vsdm_organ)
+
+# The preserving map (v4/v8) alone, from the states the pipeline hands it.
+add_executable(bench_preserving bench_preserving.cpp)
+target_link_libraries(bench_preserving PRIVATE vsdm_mapping vsdm_io)

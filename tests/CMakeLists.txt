@@ -80,6 +80,7 @@ add_executable(test_mapping
   mapping/volume/surface_correction.cpp
   mapping/volume/preserving_map.cpp
   mapping/metrics/volume_distortion.cpp
+  mapping/metrics/face_angles.cpp
   mapping/metrics/surface_distance.cpp
   mapping/certificate/surface_certificate.cpp
   mapping/certificate/map_certificate.cpp

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "kernel/exact/orientation.h"
+#include "kernel/parallel/thread_pool.h"
 
 namespace vsdm {
 
@@ -38,34 +39,53 @@ double tet_volume(const TetMesh& m, const Tet& t) {
 
 }  // namespace
 
-VolumeDistortion volume_distortion(const TetMesh& original, const TetMesh& mapped) {
+VolumeDistortion volume_distortion(const TetMesh& original, const TetMesh& mapped, unsigned threads) {
   if (original.tets != mapped.tets) throw std::invalid_argument("volume_distortion: the meshes have different tets");
   const std::size_t n = original.tets.size();
   VolumeDistortion d;
   d.e_angle.resize(n);
   d.e_vol.resize(n);
   if (n == 0) return d;
-  double vw = 0, pvw = 0;
-  for (const Tet& t : original.tets) vw += tet_volume(original, t);
-  for (const Tet& t : mapped.tets) pvw += tet_volume(mapped, t);
+  // The tets in blocks, each block's sums added in block order: the same
+  // figures for any number of threads.
+  ThreadPool pool(threads);
+  const double vw = ordered_sum(pool, n, [&](std::size_t i) { return tet_volume(original, original.tets[i]); });
+  const double pvw = ordered_sum(pool, n, [&](std::size_t i) { return tet_volume(mapped, mapped.tets[i]); });
   const double pi = std::acos(-1.0);
   d.angle_threshold = 0.3 * pi / 3.0;
   d.vol_threshold = 0.3 / static_cast<double>(n);
+  struct Part {
+    std::size_t ok_angle = 0, ok_vol = 0;
+    double sum_angle = 0, sum_vol = 0;
+  };
+  const std::size_t block = 4096;
+  std::vector<Part> parts(ThreadPool::chunk_count(n, block));
+  pool.for_chunks(n, block, [&](std::size_t begin, std::size_t end) {
+    Part& p = parts[begin / block];
+    for (std::size_t i = begin; i < end; ++i) {
+      const Tet& t = original.tets[i];
+      double a[12], b[12];
+      tet_angles(original, t, a);
+      tet_angles(mapped, t, b);
+      double e = 0;
+      for (int k = 0; k < 12; ++k) e += std::fabs(b[k] - a[k]) / 12.0;
+      d.e_angle[i] = e;
+      d.e_vol[i] = std::fabs(tet_volume(mapped, t) / pvw - tet_volume(original, t) / vw);
+      p.ok_angle += e < d.angle_threshold;
+      p.ok_vol += d.e_vol[i] < d.vol_threshold;
+      p.sum_angle += e;
+      p.sum_vol += d.e_vol[i];
+    }
+  });
   std::size_t ok_angle = 0, ok_vol = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Tet& t = original.tets[i];
-    double a[12], b[12];
-    tet_angles(original, t, a);
-    tet_angles(mapped, t, b);
-    double e = 0;
-    for (int k = 0; k < 12; ++k) e += std::fabs(b[k] - a[k]) / 12.0;
-    d.e_angle[i] = e;
-    d.e_vol[i] = std::fabs(tet_volume(mapped, t) / pvw - tet_volume(original, t) / vw);
-    ok_angle += e < d.angle_threshold;
-    ok_vol += d.e_vol[i] < d.vol_threshold;
-    d.mean_e_angle += e / static_cast<double>(n);
-    d.mean_e_vol += d.e_vol[i] / static_cast<double>(n);
+  for (const Part& p : parts) {
+    ok_angle += p.ok_angle;
+    ok_vol += p.ok_vol;
+    d.mean_e_angle += p.sum_angle;
+    d.mean_e_vol += p.sum_vol;
   }
+  d.mean_e_angle /= static_cast<double>(n);
+  d.mean_e_vol /= static_cast<double>(n);
   d.r_angle = 100.0 * static_cast<double>(ok_angle) / static_cast<double>(n);
   d.r_vol = 100.0 * static_cast<double>(ok_vol) / static_cast<double>(n);
   return d;

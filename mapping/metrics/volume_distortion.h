@@ -31,7 +31,8 @@ struct VolumeDistortion {
 };
 
 /// original and mapped must have the same tets (std::invalid_argument).
-VolumeDistortion volume_distortion(const TetMesh& original, const TetMesh& mapped);
+/// threads: 0 every core; the figures do not depend on it.
+VolumeDistortion volume_distortion(const TetMesh& original, const TetMesh& mapped, unsigned threads = 1);
 
 /// The three angles of triangle (a, b, c), at a, b and c (radians).
 void triangle_angles(const Point3& a, const Point3& b, const Point3& c, double out[3]);

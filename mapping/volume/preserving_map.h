@@ -7,15 +7,36 @@
 //                    three angles, of |phi(theta) - theta|               (Eq. 8)
 //   E_vol(v) = sum over the tets t of B_v of |phi(V_t)/phi(V_w) - V_t/V_w|  (Eqs. 9, 10)
 //
-// greedily, as the paper says: one vertex at a time in a random order
-// (seeded), moved to the position within its 1-ball that lowers its local
-// energy most among a pattern of trial positions (the six axis directions
-// and the direction to the centroid of its polyhedron, at a step that
-// halves when nothing helps), "until all vertices are not moved". A trial
+// greedily, as the paper says: one vertex at a time, moved to a position
+// within its 1-ball that lowers its local energy (the terms of Eq. (7) that
+// depend on its position), "until all vertices are not moved". A trial
 // position is refused unless every tet of the ball is strictly positive at
 // it by exact predicates, so a stage that starts without inverted tets ends
 // without them. Fixed vertices never move (v4: the OMS; v8: OMS and IMS),
 // so phi(V_w), the volume enclosed by the fixed boundary, stays constant.
+//
+// How it is fast (issue 14), each part keeping the paper's energy as the
+// judge of every move:
+// - Order: the free vertices are coloured so that no two of a colour share
+//   a tet (kernel/mesh/vertex_colouring.h); a sweep visits the colours in a
+//   seeded random order and the vertices of one colour concurrently. A move
+//   reads and writes only its own 1-ball, so the result is that of visiting
+//   them one at a time, and it is the same for any number of threads.
+// - Incremental energies: the angle error of every face and the volume term
+//   of every tet are kept for the current positions and updated by each
+//   move, so the energy at the current position costs no trigonometry; each
+//   face through the vertex is evaluated once per trial (it lies in two
+//   tets of the ball, which count it twice, as Eq. (8) does).
+// - The exact test rides on the volume: the determinant computed for
+//   Eq. (10) comes with CGAL's semi-static error bound
+//   (kernel/exact/orientation_filter.h), and only the tets the bound cannot
+//   decide go to the exact predicate.
+// - Search: the default steps along the negative (sub)gradient of the
+//   local energy (at the vertex's step h, then h/2, then towards the
+//   centroid of its polyhedron when neither lowers the energy): one to three
+//   trials a visit. The other option is a pattern of seven trials, the six
+//   axis directions and the centroid direction, the best taken. Either way
+//   the step grows by half after a move and halves after a visit without one.
 
 #include <cstdint>
 #include <functional>
@@ -25,6 +46,12 @@
 #include "kernel/mesh/topology.h"
 
 namespace vsdm {
+
+/// How a vertex looks for a better position.
+enum class PreservingSearch {
+  Gradient,  ///< along the negative gradient of the local energy, then h/2, then the centroid direction (default)
+  Pattern,   ///< the best of seven trials: +-x, +-y, +-z and towards the centroid of the polyhedron
+};
 
 struct PreservingOptions {
   double mu_v = 0.5;           ///< Eq. (7): 0 angle-preserving, 1 volume-preserving (paper: 0.5)
@@ -36,14 +63,22 @@ struct PreservingOptions {
   std::uint64_t seed = 1;
   std::size_t max_sweeps = 30;      ///< a sweep visits every free vertex once
   /// A vertex stops moving when its step falls below this fraction of the
-  /// mean edge length around it.
+  /// mean edge length around it (measured at its first visit).
   double min_step = 1e-3;
+  PreservingSearch search = PreservingSearch::Gradient;
+  /// Threads that move the vertices of a colour (0: every core). The result
+  /// does not depend on it.
+  unsigned threads = 1;
   std::function<void(std::size_t sweep, std::size_t moves, double energy)> progress;
 };
 
 struct PreservingReport {
   std::size_t sweeps = 0, moves = 0;
-  std::size_t refused = 0;         ///< trial positions refused by the exact test
+  std::size_t trials = 0;          ///< trial positions evaluated
+  std::size_t refused = 0;         ///< trial positions refused by the exact test (a tet of the ball not positive)
+  std::size_t exact_calls = 0;     ///< orientations the filter could not decide (sent to the exact predicate)
+  std::size_t colours = 0;         ///< colour classes of the free vertices
+  unsigned threads = 1;            ///< threads used
   double psi_v = 0.0;              ///< the scaling factor used
   double energy_before = 0.0, energy_after = 0.0;  ///< E_v of Eq. (7)
   bool converged = false;          ///< a sweep moved nothing
