@@ -69,7 +69,7 @@ class StageProgress {
 int run_map(const Args& args) {
   const Options o(args,
                   {"target", "output", "report", "vtu", "seed", "threads", "mu-v", "fill", "sweeps", "inner-margin", "inner-attempts",
-                   "max-ids"},
+                   "max-ids", "search"},
                   {"quiet"});
   if (o.positional().size() != 1) throw UsageError{"map takes one model (a labelled tet mesh)"};
   const std::string& model_path = o.positional()[0];
@@ -96,13 +96,18 @@ int run_map(const Args& args) {
 
   VsdmOptions opt;
   opt.seed = static_cast<std::uint64_t>(o.int_value("seed", 1, 0, INT64_MAX));
-  opt.threads = static_cast<unsigned>(o.int_value("threads", 1, 0, 256));
+  opt.threads = static_cast<unsigned>(o.int_value("threads", 0, 0, 256));
   opt.mu_v = o.double_value("mu-v", 0.5, 0.0, 1.0);
   opt.fill = o.double_value("fill", opt.fill, 0.05, 1.0);
   opt.preserving_sweeps = static_cast<std::size_t>(o.int_value("sweeps", static_cast<std::int64_t>(opt.preserving_sweeps), 0, 100000));
   opt.inner_margin = o.double_value("inner-margin", opt.inner_margin, 0.0, 0.5);
   opt.inner_attempts = static_cast<std::size_t>(
       o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
+  if (const auto search = o.value("search")) {
+    if (*search == "gradient") opt.preserving_search = PreservingSearch::Gradient;
+    else if (*search == "pattern") opt.preserving_search = PreservingSearch::Pattern;
+    else throw UsageError{"--search expects gradient or pattern, found " + *search};
+  }
   const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const bool quiet = o.flag("quiet");
   StageProgress progress(quiet);
@@ -119,6 +124,7 @@ int run_map(const Args& args) {
   // Inputs.
   TetMesh model;
   VolumeTargetSpec spec;
+  const auto t_read = std::chrono::steady_clock::now();
   try {
     model = read_mesh_with_digest(model_path, run.model_sha256, &run.model_format);
     spec = read_volume_target(*target_path, run.target_files, run.target_notes);
@@ -128,6 +134,7 @@ int run_map(const Args& args) {
     return kUnreadable;
   }
   run.spec = spec;
+  run.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
 
   // The pipeline.
   VsdmResult result;
@@ -141,6 +148,7 @@ int run_map(const Args& args) {
   progress.end_line();
 
   // Write, read back, certify what was read.
+  const auto t_write = std::chrono::steady_clock::now();
   try {
     write_mesh(out_path, result.mapped);
   } catch (const ParseError& e) {
@@ -156,6 +164,7 @@ int run_map(const Args& args) {
     std::fprintf(stderr, "vsdm map: reading back %s failed: %s\n", out_path.c_str(), e.what());
     return kInternal;
   }
+  run.write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count();
   run.same_connectivity = written.tets == model.tets && written.labels == model.labels &&
                           written.points.size() == model.points.size();
   const auto t_cert = std::chrono::steady_clock::now();

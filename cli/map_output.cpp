@@ -91,7 +91,8 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
   for (const std::string& n : run.target_notes) t += "  note       " + n + "\n";
   t += "  align      x -> " + fmt("%.6g", r.alignment.scale) + " (x - " + point_text(r.alignment.from) + ") + " +
        point_text(r.alignment.to) + "\n";
-  t += "  seed       " + std::to_string(run.options.seed) + ", mu_v " + fmt("%.3g", run.options.mu_v) + "\n";
+  t += "  seed       " + std::to_string(run.options.seed) + ", mu_v " + fmt("%.3g", run.options.mu_v) + ", " +
+       std::to_string(r.threads) + (r.threads == 1 ? " thread" : " threads") + "\n";
   t += "\n  step  non-positive  constrained  OMS folded  IMS folded   time      what\n";
   for (const VsdmStage& s : r.stages) {
     std::size_t ims = 0;
@@ -138,7 +139,15 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
          (c.outside_others ? ", outside the others" : ", NOT shown outside the others") + "; " + c.surface.verdict() + "\n";
   }
   if (!run.same_connectivity) t += "  connectivity  the file's tets or labels differ from the model's (a bug)\n";
-  t += "  time       " + fmt("%.1f s", run.seconds) + ", peak memory " + fmt("%.0f MB", run.peak_mib) + "\n";
+  double steps = 0, censuses = 0;
+  for (const VsdmStage& s : r.stages) {
+    steps += s.seconds;
+    censuses += s.census_seconds;
+  }
+  t += "  time       " + fmt("%.1f s", run.seconds) + " on " + std::to_string(r.threads) + " threads: read " +
+       fmt("%.2f s", run.read_seconds) + ", check " + fmt("%.2f s", r.check_seconds) + ", steps " + fmt("%.2f s", steps) +
+       " (censuses after them " + fmt("%.2f s", censuses) + "), write and read back " + fmt("%.2f s", run.write_seconds) +
+       ", certify " + fmt("%.2f s", run.certify_seconds) + "; peak memory " + fmt("%.0f MB", run.peak_mib) + "\n";
   if (!run.certified && !r.failure.empty()) t += "  why        " + r.failure + "\n";
   t += "  verdict    " + run.verdict() + "\n";
   return t;
@@ -173,7 +182,8 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("inner_margin").value(run.options.inner_margin);
   j.key("preserving_sweeps").value(static_cast<std::uint64_t>(run.options.preserving_sweeps));
   j.key("inner_attempts").value(static_cast<std::uint64_t>(run.options.inner_attempts));
-  j.key("threads").value(static_cast<std::uint64_t>(run.options.threads));
+  j.key("threads").value(static_cast<std::uint64_t>(r.threads));  // used
+  j.key("threads_requested").value(static_cast<std::uint64_t>(run.options.threads));  // 0: every core
   j.end_object();
   j.key("chords").begin_array();  // of the model (kernel/repair/chords.h)
   for (std::size_t k = 0; k < r.chords.outer.size(); ++k) {
@@ -212,6 +222,7 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
     j.key("name").value(s.name);
     j.key("title").value(s.title);
     j.key("seconds").value(s.seconds);
+    j.key("census_seconds").value(s.census_seconds);
     j.key("moves").value(static_cast<std::uint64_t>(s.moves));
     j.key("census");
     write_census_json(j, s.census, run.max_ids);
@@ -275,6 +286,9 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.end_array();
   j.end_object();
   j.key("seconds").value(run.seconds);
+  j.key("read_seconds").value(run.read_seconds);
+  j.key("check_seconds").value(r.check_seconds);
+  j.key("write_seconds").value(run.write_seconds);
   j.key("certify_seconds").value(run.certify_seconds);
   j.key("peak_rss_mib").value(run.peak_mib);
   j.key("certified").value(run.certified);

@@ -25,7 +25,7 @@ struct MapRun {
   VolumeMapCertificate certificate;  ///< of the file read back
   bool same_connectivity = false;    ///< the file has the model's tets, labels and vertex count
   bool certified = false;
-  double certify_seconds = 0, seconds = 0, peak_mib = 0;
+  double read_seconds = 0, write_seconds = 0, certify_seconds = 0, seconds = 0, peak_mib = 0;
   /// One line starting with CERTIFIED or NOT CERTIFIED.
   std::string verdict() const;
 };

@@ -9,6 +9,7 @@
 #include "kernel/exact/orientation.h"
 #include "kernel/mesh/topology.h"
 #include "kernel/mesh/validation.h"
+#include "kernel/parallel/thread_pool.h"
 #include "mapping/volume/preserving_map.h"
 #include "mapping/volume/relaxation.h"
 #include "mapping/target/sphere_target.h"
@@ -157,6 +158,7 @@ class Pipeline {
   const VolumeTargetSpec& spec_;
   const VsdmOptions& opt_;
   VsdmResult r_;
+  std::unique_ptr<ThreadPool> pool_;         // r_.threads threads: the census after every step
   MeshTopology topo_;
   TetMesh aligned_;                          // the model after the similarity transform
   std::unique_ptr<TargetSurface> outer_;
@@ -197,7 +199,7 @@ void Pipeline::check_input() {
     msg.pop_back();
     throw VsdmInputError(msg);
   }
-  const Census c = exact_census(model_);
+  const Census c = exact_census(model_, *pool_);
   if (!c.all_positive())
     throw VsdmInputError("the model has " + std::to_string(c.zero + c.negative) +
                          " non-positive tets (exact predicates); vSDM maps a positive mesh: run vsdm untangle first");
@@ -205,7 +207,8 @@ void Pipeline::check_input() {
 
 void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
   st.seconds = seconds_since(t0);
-  st.census = exact_census(r_.mapped);
+  const auto t1 = Clock::now();
+  st.census = exact_census(r_.mapped, *pool_);
   if (st.name != "align") {
     st.has_oms_folds = true;
     st.oms_folds = FoldTest(*outer_).census(r_.mapped.points, oms_tris_);
@@ -214,6 +217,7 @@ void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
     for (std::size_t k = 0; k < inner_.size(); ++k)
       st.ims_folds.push_back(FoldTest(inner_[k]).census(r_.mapped.points, ims_tris_[k]));
   st.constrained_non_positive = ConstrainedTets(r_.mapped, topo_, constrained_).non_positive();
+  st.census_seconds = seconds_since(t1);
   progress(st.name, 1.0,
            std::to_string(st.census.zero + st.census.negative) + " non-positive tets, " + fmt(st.seconds) + " s");
   if (opt_.on_stage) opt_.on_stage(st, r_.mapped);
@@ -347,23 +351,28 @@ VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<s
   st.name = name;
   st.title = name == "v4" ? "angle- and volume-preserving mapping, OMS fixed"
                           : "angle- and volume-preserving mapping, OMS and IMS fixed";
-  const VolumeDistortion before = volume_distortion(aligned_, r_.mapped);
+  const VolumeDistortion before = volume_distortion(aligned_, r_.mapped, r_.threads);
   PreservingOptions po;
   po.mu_v = opt_.mu_v;
   po.fixed = fixed;
   po.seed = opt_.seed + (name == "v4" ? 4 : 8);
   po.max_sweeps = opt_.preserving_sweeps;
+  po.threads = r_.threads;
+  po.search = opt_.preserving_search;
   po.progress = [&](std::size_t sweep, std::size_t moves, double energy) {
     progress(name, static_cast<double>(sweep) / static_cast<double>(po.max_sweeps),
              "sweep " + std::to_string(sweep) + ": " + std::to_string(moves) + " moves, E_v " + fmt(energy, 6));
   };
   const PreservingReport pr = preserve_angles_volumes(r_.mapped, aligned_, topo_, po);
-  const VolumeDistortion after = volume_distortion(aligned_, r_.mapped);
+  const VolumeDistortion after = volume_distortion(aligned_, r_.mapped, r_.threads);
   st.moves = pr.moves;
   st.energy_before = pr.energy_before;
   st.energy_after = pr.energy_after;
-  st.notes.push_back(std::to_string(pr.sweeps) + " sweeps, " + std::to_string(pr.moves) + " moves (" +
-                     std::to_string(pr.refused) + " trials refused by the exact test), psi_v " + fmt(pr.psi_v) +
+  st.notes.push_back(std::to_string(pr.sweeps) + " sweeps, " + std::to_string(pr.moves) + " moves of " +
+                     std::to_string(pr.trials) + " trials (" + std::to_string(pr.refused) +
+                     " refused by the exact test; " + std::to_string(pr.exact_calls) +
+                     " orientations past the filter), " + std::to_string(pr.colours) + " colours on " +
+                     std::to_string(pr.threads) + " threads, psi_v " + fmt(pr.psi_v) +
                      ", E_v " + fmt(pr.energy_before, 6) + " -> " + fmt(pr.energy_after, 6) +
                      (pr.converged ? "" : " (sweep limit reached)"));
   st.notes.push_back("r_angle " + fmt(before.r_angle) + " -> " + fmt(after.r_angle) + " %, r_vol " +
@@ -431,7 +440,7 @@ void Pipeline::v5(std::size_t attempt) {
       errors[k] = e.what();
     }
   };
-  unsigned threads = opt_.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : opt_.threads;
+  const unsigned threads = r_.threads;
   if (threads <= 1 || n <= 1) {
     for (std::size_t k = 0; k < n; ++k) run_one(k);
   } else {
@@ -509,6 +518,9 @@ void Pipeline::table() {
 }
 
 VsdmResult Pipeline::run() {
+  const auto t0 = Clock::now();
+  r_.threads = resolve_threads(opt_.threads);
+  pool_ = std::make_unique<ThreadPool>(r_.threads);
   check_input();
   r_.mapped = model_;
   topo_ = MeshTopology::build(model_);
@@ -528,6 +540,7 @@ VsdmResult Pipeline::run() {
   oms_tris_ = topo_.boundary_triangles();
   for (const InnerTargetSpec& s : spec_.inner) ims_tris_.push_back(label_set_surface(model_, topo_, s.labels));
   outer_ = make_outer_target(spec_);
+  r_.check_seconds = seconds_since(t0);
 
   align();
   v1();

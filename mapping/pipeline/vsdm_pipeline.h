@@ -47,6 +47,7 @@
 #include "mapping/surface/msdm.h"
 #include "mapping/metrics/surface_distance.h"
 #include "mapping/metrics/volume_distortion.h"
+#include "mapping/volume/preserving_map.h"
 
 namespace vsdm {
 
@@ -90,9 +91,11 @@ struct VsdmOptions {
   /// them and the outer one.
   double inner_margin = 0.05;
   std::size_t preserving_sweeps = 12;  ///< v4 and v8 (most of the gain comes in the first ten)
-  /// Threads: the v5 mSDMs of separate IMSs run concurrently up to this
-  /// many (0: hardware concurrency). Results do not depend on it.
-  unsigned threads = 1;
+  PreservingSearch preserving_search = PreservingSearch::Gradient;  ///< v4 and v8
+  /// Threads (0: every core this process may use): the colour classes of
+  /// v4/v8, the census and the Table 1 figures, and the v5 mSDMs of separate
+  /// IMSs run on this many. Results do not depend on it.
+  unsigned threads = 0;
   /// When v7 leaves non-positive tets, v5-v7 run again from the state after
   /// v4 with other mSDM seeds, up to this many attempts in all; the attempt
   /// with the fewest non-positive tets is kept (each is in the stage list).
@@ -110,7 +113,8 @@ struct VsdmOptions {
 struct VsdmStage {
   std::string name;                  ///< "align", "v1", ..., "v8"
   std::string title;
-  double seconds = 0.0;
+  double seconds = 0.0;               ///< the step itself
+  double census_seconds = 0.0;       ///< the censuses after it (exact, foldover, constrained tets)
   Census census;                     ///< exact, of every tet, after the step
   bool has_oms_folds = false;
   FoldCensus oms_folds;              ///< exact, OMS about the OTS centre
@@ -141,6 +145,10 @@ struct VsdmResult {
   std::vector<VsdmStage> stages;
   Table1 table;
   std::vector<std::int32_t> vertex_class;    ///< 0 inner, 1 IMS, 2 OMS (kernel/mesh/topology.h VertexClass)
+  unsigned threads = 1;                      ///< threads used (options.threads resolved)
+  /// Checking the input before the steps: validation, the exact census,
+  /// topology, chords, vertex classes.
+  double check_seconds = 0.0;
   /// No non-positive tet after v8 (exact); the file's certificate is the
   /// caller's.
   bool all_positive = false;
