@@ -93,14 +93,15 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
        point_text(r.alignment.to) + "\n";
   t += "  seed       " + std::to_string(run.options.seed) + ", mu_v " + fmt("%.3g", run.options.mu_v) + ", " +
        std::to_string(r.threads) + (r.threads == 1 ? " thread" : " threads") + "\n";
-  t += "\n  step  non-positive  constrained  OMS folded  IMS folded   time      what\n";
+  t += "\n  step  non-positive  constrained  OMS folded  IMS folded   time      cpu        what\n";
   for (const VsdmStage& s : r.stages) {
     std::size_t ims = 0;
     for (const FoldCensus& f : s.ims_folds) ims += f.folded();
     char line[256];
-    std::snprintf(line, sizeof line, "  %-5s %12zu %12zu %11s %11s %7.2f s   %s\n", s.name.c_str(), non_positive(s.census),
-                  s.constrained_non_positive, s.has_oms_folds ? std::to_string(s.oms_folds.folded()).c_str() : "-",
-                  s.ims_folds.empty() ? "-" : std::to_string(ims).c_str(), s.seconds, s.title.c_str());
+    std::snprintf(line, sizeof line, "  %-5s %12zu %12zu %11s %11s %7.2f s %7.2f s   %s\n", s.name.c_str(),
+                  non_positive(s.census), s.constrained_non_positive,
+                  s.has_oms_folds ? std::to_string(s.oms_folds.folded()).c_str() : "-",
+                  s.ims_folds.empty() ? "-" : std::to_string(ims).c_str(), s.seconds, s.cpu_seconds, s.title.c_str());
     t += line;
     for (const std::string& n : s.notes) t += "                " + n + "\n";
   }
@@ -223,6 +224,7 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
     j.key("title").value(s.title);
     j.key("seconds").value(s.seconds);
     j.key("census_seconds").value(s.census_seconds);
+    j.key("cpu_seconds").value(s.cpu_seconds);
     j.key("moves").value(static_cast<std::uint64_t>(s.moves));
     j.key("census");
     write_census_json(j, s.census, run.max_ids);

@@ -257,7 +257,7 @@ std::string stage_line(const StageReport& r) {
 int run_map_surface(const Args& args) {
   const Options o(args,
                   {"landmarks", "report", "seed", "mu-s", "psi-s", "m1-iterations", "m2-max-sweeps", "m4-sweeps",
-                   "max-ids"},
+                   "max-ids", "threads"},
                   {"quiet", "no-m4"});
   if (o.positional().size() != 3) throw UsageError{"map-surface takes a model, a target and an output file"};
   const std::string& model_path = o.positional()[0];
@@ -283,6 +283,7 @@ int run_map_surface(const Args& args) {
   opt.m2.max_sweeps = static_cast<std::size_t>(o.int_value("m2-max-sweeps", static_cast<std::int64_t>(opt.m2.max_sweeps), 0, 100000000));
   opt.m4.max_sweeps = static_cast<std::size_t>(o.int_value("m4-sweeps", static_cast<std::int64_t>(opt.m4.max_sweeps), 0, 100000));
   opt.run_m4 = !o.flag("no-m4");
+  opt.m4.threads = static_cast<unsigned>(o.int_value("threads", 0, 0, 256));
   const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const bool quiet = o.flag("quiet");
 

@@ -42,8 +42,8 @@ inline double corner_angle(double s, double d) {
 
 /// The angles of triangle (a, b, c) at a, b and c (radians): one |cross|
 /// (the same at every corner), two corner angles, the third pi minus the
-/// others.
-inline void face_angles(const Point3& a, const Point3& b, const Point3& c, double out[3]) {
+/// others. Returns that |(b - a) x (c - a)|, twice the triangle's area.
+inline double face_angles(const Point3& a, const Point3& b, const Point3& c, double out[3]) {
   const double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   const double ac[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
   const double bc[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
@@ -52,6 +52,7 @@ inline void face_angles(const Point3& a, const Point3& b, const Point3& c, doubl
   out[0] = corner_angle(s, ab[0] * ac[0] + ab[1] * ac[1] + ab[2] * ac[2]);
   out[1] = corner_angle(s, -(ab[0] * bc[0] + ab[1] * bc[1] + ab[2] * bc[2]));
   out[2] = std::max(0.0, 3.14159265358979323846 - out[0] - out[1]);
+  return s;
 }
 
 }  // namespace vsdm

@@ -1,5 +1,7 @@
 #include "mapping/pipeline/vsdm_pipeline.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -40,6 +42,15 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU seconds of the process so far, all threads (with the wall clock, it
+// shows how many cores a step kept busy).
+double cpu_seconds() {
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
 
 std::string fmt(double x, int digits = 3) {
   std::ostringstream s;
@@ -145,7 +156,7 @@ class Pipeline {
   void align();
   void stage_done(VsdmStage& st, Clock::time_point t0);
   MsdmResult map_surface(const std::string& step, const SubSurface& s, const TargetSurface& target,
-                         const ConstrainedTets& ct, std::uint64_t seed) const;
+                         const ConstrainedTets& ct, std::uint64_t seed, unsigned threads) const;
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void correct(const std::string& name, bool with_inner);
@@ -159,6 +170,7 @@ class Pipeline {
   const VsdmOptions& opt_;
   VsdmResult r_;
   std::unique_ptr<ThreadPool> pool_;         // r_.threads threads: the census after every step
+  double cpu_mark_ = 0;                      // process CPU seconds when the last step's censuses ended
   MeshTopology topo_;
   TetMesh aligned_;                          // the model after the similarity transform
   std::unique_ptr<TargetSurface> outer_;
@@ -207,6 +219,7 @@ void Pipeline::check_input() {
 
 void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
   st.seconds = seconds_since(t0);
+  st.cpu_seconds = cpu_seconds() - cpu_mark_;
   const auto t1 = Clock::now();
   st.census = exact_census(r_.mapped, *pool_);
   if (st.name != "align") {
@@ -218,6 +231,7 @@ void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
       st.ims_folds.push_back(FoldTest(inner_[k]).census(r_.mapped.points, ims_tris_[k]));
   st.constrained_non_positive = ConstrainedTets(r_.mapped, topo_, constrained_).non_positive();
   st.census_seconds = seconds_since(t1);
+  cpu_mark_ = cpu_seconds();
   progress(st.name, 1.0,
            std::to_string(st.census.zero + st.census.negative) + " non-positive tets, " + fmt(st.seconds) + " s");
   if (opt_.on_stage) opt_.on_stage(st, r_.mapped);
@@ -266,7 +280,7 @@ void Pipeline::align() {
 }
 
 MsdmResult Pipeline::map_surface(const std::string& step, const SubSurface& s, const TargetSurface& target,
-                                 const ConstrainedTets& ct, std::uint64_t seed) const {
+                                 const ConstrainedTets& ct, std::uint64_t seed, unsigned threads) const {
   std::vector<Point3> pts;
   pts.reserve(s.global.size());
   for (const std::int32_t g : s.global) pts.push_back(r_.mapped.points[g]);
@@ -275,6 +289,7 @@ MsdmResult Pipeline::map_surface(const std::string& step, const SubSurface& s, c
   cons.validate_m2 = false;
   MsdmOptions mo = opt_.msdm;
   mo.seed = seed;
+  mo.m4.threads = threads;
   mo.on_stage = [&](const StageReport& sr) {
     progress(step, -1, sr.name + " " + sr.title + ": " + std::to_string(sr.folds.folded()) + " folded faces, " +
                            fmt(sr.seconds) + " s");
@@ -289,7 +304,7 @@ void Pipeline::v1() {
   st.title = "mSDM of the OMS onto the OTS";
   const SubSurface s = sub_surface(r_.mapped.points.size(), oms_tris_);
   const ConstrainedTets ct(r_.mapped, topo_, oms_);
-  const MsdmResult m = map_surface("v1", s, *outer_, ct, opt_.seed);
+  const MsdmResult m = map_surface("v1", s, *outer_, ct, opt_.seed, r_.threads);
   for (std::size_t i = 0; i < s.global.size(); ++i) r_.mapped.points[s.global[i]] = m.points[i];
   st.msdm = m.stages;
   st.moves = s.global.size();
@@ -433,9 +448,12 @@ void Pipeline::v5(std::size_t attempt) {
   const ConstrainedTets ct(r_.mapped, topo_, constrained_);
   std::vector<MsdmResult> results(n);
   std::vector<std::string> errors(n);
+  // The runs share the threads (m4 of each on its share; the results do not
+  // depend on it).
+  const unsigned per_run = std::max(1u, r_.threads / static_cast<unsigned>(std::max<std::size_t>(1, n)));
   auto run_one = [&](std::size_t k) {
     try {
-      results[k] = map_surface("v5", subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt);
+      results[k] = map_surface("v5", subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt, per_run);
     } catch (const std::exception& e) {
       errors[k] = e.what();
     }
@@ -541,6 +559,7 @@ VsdmResult Pipeline::run() {
   for (const InnerTargetSpec& s : spec_.inner) ims_tris_.push_back(label_set_surface(model_, topo_, s.labels));
   outer_ = make_outer_target(spec_);
   r_.check_seconds = seconds_since(t0);
+  cpu_mark_ = cpu_seconds();
 
   align();
   v1();

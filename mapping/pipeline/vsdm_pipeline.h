@@ -115,6 +115,7 @@ struct VsdmStage {
   std::string title;
   double seconds = 0.0;               ///< the step itself
   double census_seconds = 0.0;       ///< the censuses after it (exact, foldover, constrained tets)
+  double cpu_seconds = 0.0;          ///< CPU time of the step, all threads (about seconds x threads busy)
   Census census;                     ///< exact, of every tet, after the step
   bool has_oms_folds = false;
   FoldCensus oms_folds;              ///< exact, OMS about the OTS centre

@@ -130,6 +130,9 @@ struct AngleAreaOptions {
   double step_start = 0.35;
   double step_decay = 0.7;
   double step_min = 0.02;
+  /// Threads that rank the trials of a colour of vertices (0: every core);
+  /// the result does not depend on it.
+  unsigned threads = 1;
 };
 
 /// What one stage did and the state it left, measured in one place.

@@ -16,6 +16,13 @@ namespace {
 
 inline std::int8_t sign_of(double x) { return static_cast<std::int8_t>((x > 0) - (x < 0)); }
 
+// The unit vector along -g; zero when g is zero or not finite.
+inline Point3 descent(const Point3& g) {
+  const double l = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (!(l > 0) || !std::isfinite(l)) return {0, 0, 0};
+  return {-g[0] / l, -g[1] / l, -g[2] / l};
+}
+
 // d(angle at corner b of triangle (a, b, c)) / d(a): minus the unit vector
 // perpendicular to b->a, in the plane, towards c, over |a - b|. Zero for a
 // triangle too thin to tell (its contribution is then left out).
@@ -333,8 +340,9 @@ class Preserver {
   // The (sub)gradient of v's local energy at its current position: the
   // volume terms through the link face's normal (d(6 V_t)/d(v)), the angle
   // terms through the corner gradients, each with the sign of its error.
-  Point3 gradient(std::int32_t v) const {
-    double g[3] = {0, 0, 0};
+  // Returns the whole; `angle_part` gets the angle terms' share.
+  Point3 gradient(std::int32_t v, Point3& angle_part) const {
+    double g[3] = {0, 0, 0}, ga[3] = {0, 0, 0};
     for (const std::uint32_t* b = ball_begin(v); b != ball_end(v); ++b) {
       const std::size_t t = *b >> 2;
       const int k = static_cast<int>(*b & 3u);
@@ -364,15 +372,16 @@ class Preserver {
           double d[3];
           if (w1 != 0) {
             corner_gradient(pv, p1, p2, d);
-            for (int j = 0; j < 3; ++j) g[j] += w1 * d[j];
+            for (int j = 0; j < 3; ++j) ga[j] += w1 * d[j];
           }
           if (w2 != 0) {
             corner_gradient(pv, p2, p1, d);
-            for (int j = 0; j < 3; ++j) g[j] += w2 * d[j];
+            for (int j = 0; j < 3; ++j) ga[j] += w2 * d[j];
           }
         }
     }
-    return {g[0], g[1], g[2]};
+    angle_part = {ga[0], ga[1], ga[2]};
+    return {g[0] + ga[0], g[1] + ga[1], g[2] + ga[2]};
   }
 
   // The mean edge length around v (an edge counted once per tet holding it).
@@ -438,16 +447,19 @@ class Preserver {
       }
     };
     if (opt_.search == PreservingSearch::Gradient) {
-      // Along the negative gradient at h, then at h/2; when neither lowers
-      // the energy (a kink of the L1 terms, or a link face in the way), the
-      // direction to the centroid of the polyhedron, at h.
-      const Point3 g = gradient(v);
-      const double gl = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-      if (gl > 0 && std::isfinite(gl)) {
-        const Point3 d{-g[0] / gl, -g[1] / gl, -g[2] / gl};
-        attempt(d, h);
-        if (!found) attempt(d, 0.5 * h);
-      }
+      // The steepest-descent directions of the local energy, of its angle
+      // terms and of its volume terms, at h, the best taken (the last two
+      // let a vertex improve one term where the sum's direction trades
+      // them); when none lowers the energy (a kink of the L1 terms, or a
+      // link face in the way), the sum's direction at h/2, then the
+      // direction to the centroid of the polyhedron at h.
+      Point3 ga;
+      const Point3 g = gradient(v, ga);
+      const Point3 d = descent(g);
+      attempt(d, h);
+      attempt(descent(ga), h);
+      attempt(descent(Point3{g[0] - ga[0], g[1] - ga[1], g[2] - ga[2]}), h);
+      if (!found) attempt(d, 0.5 * h);
       if (!found) attempt(centroid_direction(v), h);
     } else {
       // The best of the six axis directions and the centroid direction, at h.

@@ -31,12 +31,14 @@
 //   Eq. (10) comes with CGAL's semi-static error bound
 //   (kernel/exact/orientation_filter.h), and only the tets the bound cannot
 //   decide go to the exact predicate.
-// - Search: the default steps along the negative (sub)gradient of the
-//   local energy (at the vertex's step h, then h/2, then towards the
-//   centroid of its polyhedron when neither lowers the energy): one to three
-//   trials a visit. The other option is a pattern of seven trials, the six
-//   axis directions and the centroid direction, the best taken. Either way
-//   the step grows by half after a move and halves after a visit without one.
+// - Search: by default the steepest-descent directions of the local energy,
+//   of its angle terms and of its volume terms, at the vertex's step h, the
+//   best taken; when none lowers the energy, the first at h/2, then the
+//   direction to the centroid of the polyhedron at h: three to five trials
+//   a visit, each direction worth more than an axis. The other option is
+//   the pattern of seven trials, the six axis directions and the centroid
+//   direction at h, the best taken. Either way the step grows by half after
+//   a move and halves after a visit without one.
 
 #include <cstdint>
 #include <functional>
@@ -49,7 +51,7 @@ namespace vsdm {
 
 /// How a vertex looks for a better position.
 enum class PreservingSearch {
-  Gradient,  ///< along the negative gradient of the local energy, then h/2, then the centroid direction (default)
+  Gradient,  ///< the descent directions of the energy and of its two terms; then h/2; then the centroid (default)
   Pattern,   ///< the best of seven trials: +-x, +-y, +-z and towards the centroid of the polyhedron
 };
 

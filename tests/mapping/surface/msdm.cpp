@@ -207,6 +207,46 @@ TEST_CASE("mSDM: locked vertices stay and the validator is obeyed", "[msdm]") {
   CHECK_THROWS_AS(run_msdm(moved.points, moved.triangles, sphere, off, MsdmOptions{}), SurfaceInputError);
 }
 
+TEST_CASE("mSDM: m4 gives the same map on 1, 2 and 4 threads, validator and all", "[msdm]") {
+  // m4 ranks a colour's trials concurrently and asks the validator one
+  // vertex at a time: every thread count must give the same bits, the same
+  // counts, and the validator the same calls in the same order.
+  const Icosphere model = test::bumpy_surface(3, 1);
+  const SphereTarget sphere({0, 0, 0}, 1.0);
+  std::vector<Point3> ref;
+  std::vector<std::int32_t> ref_calls;
+  std::size_t ref_moves = 0, ref_refused = 0;
+  for (const unsigned threads : {1u, 2u, 4u}) {
+    std::vector<std::int32_t> calls;
+    MsdmConstraints c;
+    // Refuses every move of a vertex whose id is a multiple of 7: some
+    // candidates are then taken from further down the ranking.
+    c.validator = [&](std::int32_t v, const Point3&, const std::vector<Point3>&) {
+      calls.push_back(v);
+      return v % 7 != 0;
+    };
+    c.validate_m2 = false;  // m2 must be free to remove m1's folds
+    MsdmOptions o;
+    o.m4.threads = threads;
+    const MsdmResult r = run_msdm(model.points, model.triangles, sphere, c, o);
+    REQUIRE(r.fold_free);
+    const StageReport& m4 = stage(r, "m4");
+    REQUIRE(m4.moves > 0);
+    REQUIRE(m4.refused_validator > 0);
+    if (ref.empty()) {
+      ref = r.points;
+      ref_calls = calls;
+      ref_moves = m4.moves;
+      ref_refused = m4.refused_validator;
+      continue;
+    }
+    CHECK(r.points == ref);
+    CHECK(calls == ref_calls);
+    CHECK(m4.moves == ref_moves);
+    CHECK(m4.refused_validator == ref_refused);
+  }
+}
+
 TEST_CASE("mSDM: surfaces that are not one closed genus-0 surface are refused", "[msdm]") {
   const Icosphere torus = test::torus_surface(16, 8);
   const std::string why = refusal(torus);
