@@ -318,10 +318,12 @@ void Pipeline::relax(const std::string& name, const std::vector<std::uint8_t>& f
   st.name = name;
   st.title = name == "v2" ? "relaxation of the non-OMS vertices" : "relaxation of the inner vertices";
   progress(name, 0, "harmonic solve");
-  const RelaxationReport rr = relax_to_centroids(r_.mapped, topo_, fixed);
+  RelaxationOptions ro;
+  ro.threads = r_.threads;
+  const RelaxationReport rr = relax_to_centroids(r_.mapped, topo_, fixed, ro);
   st.moves = rr.free_vertices;
-  st.notes.push_back("fixed point of the centroid sweeps by a sparse solve (Eigen conjugate gradient, incomplete "
-                     "Cholesky): " + std::to_string(rr.iterations) + " iterations, relative residual " +
+  st.notes.push_back("fixed point of the centroid sweeps by a sparse solve (conjugate gradient, Eigen's incomplete "
+                     "Cholesky, the three coordinates concurrently): " + std::to_string(rr.iterations) + " iterations, relative residual " +
                      fmt(rr.residual) + ", fixed-point error " + fmt(rr.fixed_point_error));
   stage_done(st, t0);
 }

@@ -77,8 +77,12 @@ struct FaceRecord {
   std::uint8_t mult;
 };
 
+// The position of local face i among the faces tet t owns: the number of
+// owned faces before it (a 4-bit popcount, by table: without -mpopcnt the
+// builtin is a library call).
 inline std::uint32_t owned_face(const TetRecord& t, int i) {
-  return t.face + static_cast<std::uint32_t>(__builtin_popcount(t.owned & ((1u << i) - 1u)));
+  static constexpr std::uint8_t kBits[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  return t.face + kBits[t.owned & ((1u << i) - 1u)];
 }
 
 // Per-call scratch of one trial: the volume deviation of each tet of the

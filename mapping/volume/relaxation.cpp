@@ -2,33 +2,81 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <stdexcept>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 
 #include "kernel/mesh/union_find.h"
+#include "kernel/parallel/thread_pool.h"
 
 namespace vsdm {
 namespace {
 
-// The neighbours of every vertex (the vertices of its link), compressed.
-void neighbours(const TetMesh& mesh, const MeshTopology& topo, std::vector<std::int64_t>& off,
+// The neighbours of every vertex (the vertices of its link), compressed:
+// each chunk of vertices gathers its rows on the pool, the rows are joined
+// in vertex order.
+void neighbours(const TetMesh& mesh, const MeshTopology& topo, ThreadPool& pool, std::vector<std::int64_t>& off,
                 std::vector<std::int32_t>& nb) {
-  const std::size_t nv = mesh.points.size();
+  const std::size_t nv = mesh.points.size(), grain = 4096;
+  std::vector<std::vector<std::int32_t>> rows(ThreadPool::chunk_count(nv, grain));
   off.assign(nv + 1, 0);
+  pool.for_chunks(nv, grain, [&](std::size_t begin, std::size_t end) {
+    std::vector<std::int32_t>& out = rows[begin / grain];
+    std::vector<std::int32_t> scratch;
+    for (std::size_t v = begin; v < end; ++v) {
+      scratch.clear();
+      for (std::int32_t t : topo.one_ball(static_cast<std::int32_t>(v)))
+        for (std::int32_t w : mesh.tets[t])
+          if (w != static_cast<std::int32_t>(v)) scratch.push_back(w);
+      std::sort(scratch.begin(), scratch.end());
+      scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
+      out.insert(out.end(), scratch.begin(), scratch.end());
+      off[v + 1] = static_cast<std::int64_t>(scratch.size());
+    }
+  });
+  for (std::size_t v = 0; v < nv; ++v) off[v + 1] += off[v];
   nb.clear();
-  std::vector<std::int32_t> scratch;
-  for (std::size_t v = 0; v < nv; ++v) {
-    scratch.clear();
-    for (std::int32_t t : topo.one_ball(static_cast<std::int32_t>(v)))
-      for (std::int32_t w : mesh.tets[t])
-        if (w != static_cast<std::int32_t>(v)) scratch.push_back(w);
-    std::sort(scratch.begin(), scratch.end());
-    scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
-    nb.insert(nb.end(), scratch.begin(), scratch.end());
-    off[v + 1] = static_cast<std::int64_t>(nb.size());
+  nb.reserve(static_cast<std::size_t>(off[nv]));
+  for (const std::vector<std::int32_t>& r : rows) nb.insert(nb.end(), r.begin(), r.end());
+}
+
+// Preconditioned conjugate gradient on A x = b from the guess in x, the
+// loop of Eigen's ConjugateGradient written out so that the three
+// coordinates can share one preconditioner (its solve is const) and run
+// concurrently. Stops at |r| <= tolerance |b|; returns the iterations and
+// the relative residual reached.
+template <class Matrix, class Preconditioner>
+std::pair<int, double> conjugate_gradient(const Matrix& A, const Preconditioner& pre, const Eigen::VectorXd& b,
+                                          Eigen::VectorXd& x, double tolerance, int max_iterations) {
+  const double b2 = b.squaredNorm();
+  if (b2 == 0) {
+    x.setZero();
+    return {0, 0.0};
   }
+  Eigen::VectorXd r = b - A * x;
+  const double threshold = std::max(tolerance * tolerance * b2, std::numeric_limits<double>::min());
+  double r2 = r.squaredNorm();
+  if (r2 < threshold) return {0, std::sqrt(r2 / b2)};
+  Eigen::VectorXd p = pre.solve(r), z(b.size()), q(b.size());
+  double rz = r.dot(p);
+  int i = 0;
+  while (i < max_iterations) {
+    q.noalias() = A * p;
+    const double alpha = rz / p.dot(q);
+    x += alpha * p;
+    r -= alpha * q;
+    r2 = r.squaredNorm();
+    if (r2 < threshold) break;
+    z = pre.solve(r);
+    const double rz_old = rz;
+    rz = r.dot(z);
+    p = z + (rz / rz_old) * p;
+    ++i;
+  }
+  return {i, std::sqrt(r2 / b2)};
 }
 
 }  // namespace
@@ -37,9 +85,10 @@ RelaxationReport relax_to_centroids(TetMesh& mesh, const MeshTopology& topo, con
                                     const RelaxationOptions& opt) {
   const std::size_t nv = mesh.points.size();
   if (fixed.size() != nv) throw std::invalid_argument("relax_to_centroids: fixed must have one entry per vertex");
+  ThreadPool pool(opt.threads);
   std::vector<std::int64_t> off;
   std::vector<std::int32_t> nb;
-  neighbours(mesh, topo, off, nb);
+  neighbours(mesh, topo, pool, off, nb);
 
   // Unknowns: the free vertices that some tet uses.
   std::vector<std::int32_t> index(nv, -1);
@@ -88,20 +137,25 @@ RelaxationReport relax_to_centroids(TetMesh& mesh, const MeshTopology& topo, con
   }
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(trip.begin(), trip.end());
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                           Eigen::IncompleteCholesky<double>>
-      cg;
-  cg.setTolerance(opt.tolerance);
-  cg.setMaxIterations(opt.max_iterations);
-  cg.compute(A);
-  if (cg.info() != Eigen::Success) throw std::runtime_error("relax_to_centroids: the preconditioner failed");
+  trip = {};
+  Eigen::IncompleteCholesky<double> pre;
+  pre.compute(A);
+  if (pre.info() != Eigen::Success) throw std::runtime_error("relax_to_centroids: the preconditioner failed");
+  // A is symmetric: its transpose, row-major, gives the same products
+  // with a dot product per row.
+  const auto At = A.transpose();
   Eigen::MatrixXd x(n, 3);
+  std::pair<int, double> solved[3];
+  pool.for_chunks(3, 1, [&](std::size_t c, std::size_t) {
+    Eigen::VectorXd xc = x0.col(static_cast<Eigen::Index>(c));
+    solved[c] = conjugate_gradient(At, pre, rhs.col(static_cast<Eigen::Index>(c)), xc, opt.tolerance, opt.max_iterations);
+    x.col(static_cast<Eigen::Index>(c)) = xc;
+  });
   rep.converged = true;
-  for (int c = 0; c < 3; ++c) {
-    x.col(c) = cg.solveWithGuess(rhs.col(c), x0.col(c));
-    rep.iterations = std::max(rep.iterations, static_cast<int>(cg.iterations()));
-    rep.residual = std::max(rep.residual, cg.error());
-    rep.converged &= cg.info() == Eigen::Success;
+  for (const auto& s : solved) {
+    rep.iterations = std::max(rep.iterations, s.first);
+    rep.residual = std::max(rep.residual, s.second);
+    rep.converged &= s.second <= opt.tolerance;
   }
   for (Eigen::Index i = 0; i < n; ++i) {
     const std::int32_t v = unknowns[static_cast<std::size_t>(i)];

@@ -4,9 +4,10 @@
 // The fixed point of those sweeps is the discrete harmonic map with uniform
 // weights: for every free v, deg(v) x_v - sum of neighbours x_w = 0, with the
 // fixed vertices as boundary values. It is solved here directly, as a sparse
-// symmetric positive definite system (Eigen's conjugate gradient with an
-// incomplete Cholesky preconditioner), instead of by sweeps; the result is
-// the same fixed point, reached in a fraction of the time.
+// symmetric positive definite system (conjugate gradient with Eigen's
+// incomplete Cholesky preconditioner, the three coordinates concurrently),
+// instead of by sweeps; the result is the same fixed point, reached in a
+// fraction of the time.
 //
 // Relaxation proposes positions in binary64: it may invert tets (the paper
 // says so and corrects them in v3/v7). The exact census after the stage is
@@ -23,6 +24,9 @@ namespace vsdm {
 struct RelaxationOptions {
   double tolerance = 1e-10;     ///< relative residual of the solve
   int max_iterations = 2000;    ///< conjugate-gradient iterations
+  /// Threads (0: every core): the link rows, and the three coordinates
+  /// solved concurrently; the result does not depend on it.
+  unsigned threads = 1;
 };
 
 struct RelaxationReport {

@@ -62,3 +62,21 @@ TEST_CASE("relaxation needs a fixed vertex in every component", "[relaxation]") 
   CHECK(r.free_vertices == 0);
   CHECK(r.converged);
 }
+
+TEST_CASE("relaxation gives the same positions on 1, 2 and 4 threads", "[relaxation]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 9;
+  o.jitter = 0.4;
+  std::vector<vsdm::Point3> ref;
+  for (const unsigned threads : {1u, 2u, 4u}) {
+    vsdm::TetMesh m = vsdm::make_cube_mesh(o);
+    const vsdm::MeshTopology t = vsdm::MeshTopology::build(m);
+    vsdm::RelaxationOptions opt;
+    opt.threads = threads;
+    const vsdm::RelaxationReport r = vsdm::relax_to_centroids(m, t, boundary(m, t), opt);
+    REQUIRE(r.converged);
+    CHECK(r.fixed_point_error < 1e-8);
+    if (ref.empty()) ref = m.points;
+    else CHECK(m.points == ref);
+  }
+}
