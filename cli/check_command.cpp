@@ -12,6 +12,7 @@
 #include "io/common/parse_error.h"
 #include "kernel/exact/census.h"
 #include "kernel/mesh/validation.h"
+#include "kernel/parallel/thread_pool.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {
@@ -94,6 +95,7 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
   ValidationOptions vo;
   vo.structures = opt.structures;
   vo.max_ids = opt.max_ids;
+  vo.threads = opt.threads;
   const auto t_val = std::chrono::steady_clock::now();
   const MeshValidation val = validate_mesh(mesh, vo);
   const double val_ms = ms_since(t_val);
@@ -110,7 +112,8 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
       indices_ok = false;
   if (indices_ok) {
     const auto t_c = std::chrono::steady_clock::now();
-    census = exact_census(mesh);
+    ThreadPool pool(opt.threads);
+    census = exact_census(mesh, pool);
     census_ms = ms_since(t_c);
     census_ran = true;
     text += census_text(census, opt.max_ids);
@@ -163,12 +166,13 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
 }
 
 int run_check(const Args& args) {
-  const Options o(args, {"json", "inner", "max-ids"}, {"require-ball", "quiet"});
+  const Options o(args, {"json", "inner", "max-ids", "threads"}, {"require-ball", "quiet"});
   if (o.positional().size() != 1) throw UsageError{"check takes exactly one mesh file"};
   CheckOptions opt;
   for (const std::string& s : o.values("inner")) opt.structures.push_back(parse_label_list("inner", s));
   opt.require_ball = o.flag("require-ball");
   opt.max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
+  opt.threads = static_cast<unsigned>(o.int_value("threads", 0, 0, 256));
   const std::string& path = o.positional()[0];
   const auto json_path = o.value("json");
   if (json_path && same_file(*json_path, path)) throw UsageError{"--json would overwrite the input " + path};

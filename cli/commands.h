@@ -47,6 +47,7 @@ struct CheckOptions {
   std::vector<std::vector<std::int32_t>> structures;  ///< --inner label sets
   bool require_ball = false;                          ///< not mappable -> invalid
   std::size_t max_ids = 20;                           ///< offender ids listed
+  unsigned threads = 0;                               ///< --threads: validation and census (0: every core)
 };
 
 struct CheckOutcome {

@@ -8,6 +8,7 @@
 
 #include "kernel/mesh/topology.h"
 #include "kernel/mesh/union_find.h"
+#include "kernel/parallel/thread_pool.h"
 
 namespace vsdm {
 namespace {
@@ -58,7 +59,7 @@ std::size_t MeshValidation::error_count() const {
                                                 [](const ValidationIssue& i) { return i.severity == Severity::Error; }));
 }
 
-MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt) {
+MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt, MeshTopology* topology) {
   MeshValidation r;
   const std::size_t nv = mesh.points.size(), nt = mesh.tets.size();
   r.vertices = nv;
@@ -102,7 +103,8 @@ MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt) 
   }
 
   // Topology.
-  const MeshTopology topo = MeshTopology::build(mesh);
+  MeshTopology built = MeshTopology::build(mesh);
+  const MeshTopology& topo = built;
   r.has_topology = true;
   r.faces = topo.faces().size();
   r.boundary_faces = topo.boundary_faces().size();
@@ -169,38 +171,54 @@ MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt) 
       for (std::int32_t v : f.v) ++faces_through[v];
     IssueBuilder nonmanifold_v(Severity::Error, "non_manifold_vertex",
                                "vertices whose link is not a sphere (inside) or a disk (on the boundary)", opt.max_ids);
-    std::vector<std::int32_t> nb, local;
-    std::size_t edge_ends = 0;
-    for (std::size_t v = 0; v < nv; ++v) {
-      const IdRange ball = topo.one_ball(static_cast<std::int32_t>(v));
-      if (ball.empty()) continue;
-      nb.clear();
-      for (std::int32_t t : ball)
-        for (std::int32_t w : mesh.tets[t])
-          if (w != static_cast<std::int32_t>(v)) nb.push_back(w);
-      std::sort(nb.begin(), nb.end());
-      nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
-      edge_ends += nb.size();
-      const std::int64_t chi = static_cast<std::int64_t>(nb.size()) - faces_through[v] +
-                               static_cast<std::int64_t>(ball.size());
-      // Components of the ball through faces containing v.
-      local.assign(ball.begin(), ball.end());
-      std::size_t components = ball.size();
-      UnionFind uf(ball.size());
-      for (std::size_t i = 0; i < ball.size(); ++i) {
-        const std::int32_t t = ball.begin()[i];
-        for (int li = 0; li < 4; ++li) {
-          if (mesh.tets[t][li] == static_cast<std::int32_t>(v)) continue;  // face opposite v
-          const std::int32_t u = topo.neighbor(static_cast<std::size_t>(t), li);
-          if (u < 0) continue;
-          const auto it = std::lower_bound(local.begin(), local.end(), u);
-          if (it != local.end() && *it == u &&
-              uf.unite(static_cast<std::int32_t>(i), static_cast<std::int32_t>(it - local.begin())))
-            --components;
+    // Each vertex's link on its own: chunks of vertices on the pool, their
+    // counts and offenders joined in vertex order.
+    struct Part {
+      std::size_t edge_ends = 0;
+      std::vector<std::int64_t> bad;
+    };
+    const std::size_t grain = 4096;
+    std::vector<Part> parts(ThreadPool::chunk_count(nv, grain));
+    ThreadPool pool(opt.threads);
+    pool.for_chunks(nv, grain, [&](std::size_t begin, std::size_t end) {
+      Part& part = parts[begin / grain];
+      std::vector<std::int32_t> nb, local;
+      for (std::size_t v = begin; v < end; ++v) {
+        const IdRange ball = topo.one_ball(static_cast<std::int32_t>(v));
+        if (ball.empty()) continue;
+        nb.clear();
+        for (std::int32_t t : ball)
+          for (std::int32_t w : mesh.tets[t])
+            if (w != static_cast<std::int32_t>(v)) nb.push_back(w);
+        std::sort(nb.begin(), nb.end());
+        nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+        part.edge_ends += nb.size();
+        const std::int64_t chi = static_cast<std::int64_t>(nb.size()) - faces_through[v] +
+                                 static_cast<std::int64_t>(ball.size());
+        // Components of the ball through faces containing v.
+        local.assign(ball.begin(), ball.end());
+        std::size_t components = ball.size();
+        UnionFind uf(ball.size());
+        for (std::size_t i = 0; i < ball.size(); ++i) {
+          const std::int32_t t = ball.begin()[i];
+          for (int li = 0; li < 4; ++li) {
+            if (mesh.tets[t][li] == static_cast<std::int32_t>(v)) continue;  // face opposite v
+            const std::int32_t u = topo.neighbor(static_cast<std::size_t>(t), li);
+            if (u < 0) continue;
+            const auto it = std::lower_bound(local.begin(), local.end(), u);
+            if (it != local.end() && *it == u &&
+                uf.unite(static_cast<std::int32_t>(i), static_cast<std::int32_t>(it - local.begin())))
+              --components;
+          }
         }
+        const bool boundary = topo.on_boundary(static_cast<std::int32_t>(v));
+        if (components != 1 || chi != (boundary ? 1 : 2)) part.bad.push_back(static_cast<std::int64_t>(v));
       }
-      const bool boundary = topo.on_boundary(static_cast<std::int32_t>(v));
-      if (components != 1 || chi != (boundary ? 1 : 2)) nonmanifold_v.add(static_cast<std::int64_t>(v));
+    });
+    std::size_t edge_ends = 0;
+    for (const Part& part : parts) {
+      edge_ends += part.edge_ends;
+      for (const std::int64_t v : part.bad) nonmanifold_v.add(v);
     }
     r.edges = edge_ends / 2;
     nonmanifold_v.flush(r.issues, "vertices");
@@ -284,6 +302,7 @@ MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt) 
     on_surface.push_back(std::move(mark));
     r.structures.push_back(std::move(s));
   }
+  if (topology) *topology = std::move(built);
   return r;
 }
 

@@ -17,6 +17,8 @@
 
 namespace vsdm {
 
+class MeshTopology;
+
 enum class Severity { Error, Warning };
 
 struct ValidationIssue {
@@ -43,6 +45,9 @@ struct ValidationOptions {
   std::vector<std::vector<std::int32_t>> structures;
   /// How many offending ids an issue keeps.
   std::size_t max_ids = 20;
+  /// Threads for the per-vertex link checks (0: every core); the result
+  /// does not depend on it.
+  unsigned threads = 1;
 };
 
 struct MeshValidation {
@@ -65,6 +70,10 @@ struct MeshValidation {
   bool mappable_to_ball() const { return valid() && has_topology && obstacles.empty(); }
 };
 
-MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& options = {});
+/// When `topology` is given and the topology was analysed (has_topology),
+/// it receives the MeshTopology built on the way (so that a caller need not
+/// build it again).
+MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& options = {},
+                             MeshTopology* topology = nullptr);
 
 }  // namespace vsdm

@@ -196,7 +196,9 @@ void Pipeline::check_input() {
   }
   ValidationOptions vo;
   for (const InnerTargetSpec& s : spec_.inner) vo.structures.push_back(s.labels);
-  const MeshValidation val = validate_mesh(model_, vo);
+  vo.threads = r_.threads;
+  // The topology validation builds is the pipeline's (a mappable mesh has one).
+  const MeshValidation val = validate_mesh(model_, vo, &topo_);
   if (!val.valid()) {
     std::string msg = "the model is not a valid tet mesh:";
     for (const ValidationIssue& i : val.issues)
@@ -541,9 +543,8 @@ VsdmResult Pipeline::run() {
   const auto t0 = Clock::now();
   r_.threads = resolve_threads(opt_.threads);
   pool_ = std::make_unique<ThreadPool>(r_.threads);
-  check_input();
+  check_input();  // builds topo_
   r_.mapped = model_;
-  topo_ = MeshTopology::build(model_);
   std::vector<std::vector<std::int32_t>> structures;
   for (const InnerTargetSpec& s : spec_.inner) structures.push_back(s.labels);
   r_.chords = find_chords(model_, topo_, structures);

@@ -198,3 +198,37 @@ TEST_CASE("a structure made of two blobs is not one sphere", "[validation]") {
   CHECK(v.structures[0].surface.components.size() == 2);
   CHECK_FALSE(v.mappable_to_ball());
 }
+
+TEST_CASE("validation is the same on 1, 2 and 4 threads and hands out its topology", "[validation]") {
+  // A 12-cube (10,368 tets: three chunks of vertex links) in which cells
+  // along a diagonal touch only at vertices: many pinched links, spread
+  // over the chunks.
+  const TetMesh m = cube(12, [](int i, int j, int k) { return (i + j + k) % 4 != 0 || (i == j && j == k); });
+  vsdm::ValidationOptions o;
+  o.max_ids = 1000;
+  const MeshValidation ref = vsdm::validate_mesh(m, o);
+  REQUIRE(ref.has_topology);
+  std::size_t pinched = 0;
+  for (const vsdm::ValidationIssue& i : ref.issues)
+    if (i.code == "non_manifold_vertex") pinched = i.count;
+  CHECK(pinched > 0);
+  for (const unsigned threads : {2u, 4u}) {
+    o.threads = threads;
+    vsdm::MeshTopology topo;
+    const MeshValidation v = vsdm::validate_mesh(m, o, &topo);
+    REQUIRE(v.issues.size() == ref.issues.size());
+    for (std::size_t k = 0; k < v.issues.size(); ++k) {
+      CHECK(v.issues[k].code == ref.issues[k].code);
+      CHECK(v.issues[k].count == ref.issues[k].count);
+      CHECK(v.issues[k].ids == ref.issues[k].ids);
+    }
+    CHECK(v.edges == ref.edges);
+    // The topology handed out is the one MeshTopology::build makes.
+    const vsdm::MeshTopology built = vsdm::MeshTopology::build(m);
+    CHECK(topo.faces().size() == built.faces().size());
+    CHECK(topo.boundary_faces() == built.boundary_faces());
+    for (std::int32_t vtx = 0; vtx < static_cast<std::int32_t>(m.points.size()); ++vtx)
+      REQUIRE(std::equal(topo.one_ball(vtx).begin(), topo.one_ball(vtx).end(), built.one_ball(vtx).begin(),
+                         built.one_ball(vtx).end()));
+  }
+}
