@@ -15,6 +15,7 @@
 #include "kernel/mesh/topology.h"
 #include "kernel/mesh/validation.h"
 #include "mapping/metrics/map_quality.h"
+#include "kernel/parallel/thread_pool.h"
 #include "vsdm_version.h"
 
 namespace vsdm::cli {
@@ -150,6 +151,7 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
   ValidationOptions vo;
   vo.structures = opt.structures;
   vo.max_ids = opt.max_ids;
+  vo.threads = opt.threads;
   const auto t_val = std::chrono::steady_clock::now();
   const MeshValidation val = validate_mesh(mesh, vo);
   const double val_ms = ms_since(t_val);
@@ -166,7 +168,8 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
       indices_ok = false;
   if (indices_ok) {
     const auto t_c = std::chrono::steady_clock::now();
-    census = exact_census(mesh);
+    ThreadPool pool(opt.threads);
+    census = exact_census(mesh, pool);
     census_ms = ms_since(t_c);
     census_ran = true;
     text += census_text(census, opt.max_ids);
@@ -241,6 +244,7 @@ int run_check(const Args& args) {
     if (!opt.quality) throw UsageError{"--model needs --quality (it compares the mesh's quality with the model's)"};
     opt.model_path = *m;
   }
+  opt.threads = static_cast<unsigned>(o.int_value("threads", 0, 0, 256));
   const std::string& path = o.positional()[0];
   const auto json_path = o.value("json");
   if (json_path && same_file(*json_path, path)) throw UsageError{"--json would overwrite the input " + path};

@@ -27,6 +27,7 @@ std::vector<CommandSpec> make_specs() {
         {"quality", nullptr, "add the quality figures: mean ratios, inversion margins, the float32 census "
                              "(docs/quality.md)"},
         {"model", "M", "with --quality: MESH is a map of M (the same tets); adds volume and area shares against M"},
+        {"threads", "N", "threads of the validation and the census; 0: every core (default 0)"},
         kMaxIds,
         kQuiet}},
       {"convert", "IN OUT [options]", "convert a tet mesh between formats",
@@ -124,6 +125,8 @@ std::vector<CommandSpec> make_specs() {
         {"m1-iterations", "K", "m1 control points per vertex (default 12)"},
         {"m2-max-sweeps", "N", "m2 foldover removal sweeps at most (default 3000)"},
         {"m4-sweeps", "N", "m4 sweeps (default 12)"},
+        {"threads", "N", "threads that rank m4's trials per colour class; 0: every core (default 0); the result does "
+                         "not depend on it"},
         kMaxIds,
         kQuiet}},
       {"map", "MODEL --target T -o OUT [options]", "vSDM (steps v1-v8, then v9 raises the worst tets): map a labelled tet mesh onto a ball with ellipsoids",
@@ -135,7 +138,10 @@ std::vector<CommandSpec> make_specs() {
         kReport,
         {"vtu", "V.vtu", "the mapped mesh with per-tet e_angle, e_vol, label and per-vertex class, for ParaView"},
         {"seed", "S", "every random choice (default 1)"},
-        {"threads", "N", "run the v5 mSDMs of separate structures concurrently, 0: all cores (default 1)"},
+        {"threads", "N", "threads of the census, the validation, m4, v2/v6, the v4/v8 colour classes and the v5 "
+                         "mSDMs; 0: every core (default 0); results do not depend on it"},
+        {"search", "gradient|pattern", "v4/v8 trial directions: the local energy's gradient and the paper's seven "
+                                       "pattern directions (gradient, the default), or the pattern alone"},
         {"mu-v", "X", "Eq. (7): 0 preserves angles only, 1 volumes only (default 0.5)"},
         {"fill", "F", "after alignment the model fills this share of the outer target (default 0.95)"},
         {"sweeps", "N", "sweeps of the v4 and v8 preserving maps (default 12)"},

@@ -53,6 +53,7 @@ struct CheckOptions {
   /// against that model too (volume and area shares).
   bool quality = false;
   std::string model_path;
+  unsigned threads = 0;                               ///< --threads: validation and census (0: every core)
 };
 
 struct CheckOutcome {

@@ -94,7 +94,7 @@ int run_map(const Args& args) {
 
   VsdmOptions opt;
   opt.seed = static_cast<std::uint64_t>(o.int_value("seed", 1, 0, INT64_MAX));
-  opt.threads = static_cast<unsigned>(o.int_value("threads", 1, 0, 256));
+  opt.threads = static_cast<unsigned>(o.int_value("threads", 0, 0, 256));
   opt.mu_v = o.double_value("mu-v", 0.5, 0.0, 1.0);
   opt.fill = o.double_value("fill", opt.fill, 0.05, 1.0);
   opt.preserving_sweeps = static_cast<std::size_t>(o.int_value("sweeps", static_cast<std::int64_t>(opt.preserving_sweeps), 0, 100000));
@@ -104,6 +104,11 @@ int run_map(const Args& args) {
   opt.quality_passes = static_cast<std::size_t>(
       o.int_value("quality-passes", static_cast<std::int64_t>(opt.quality_passes), 0, 100000));
   opt.quality_goal = o.double_value("quality-goal", opt.quality_goal, 1.0, 1000.0);
+  if (const auto search = o.value("search")) {
+    if (*search == "gradient") opt.preserving_search = PreservingSearch::Gradient;
+    else if (*search == "pattern") opt.preserving_search = PreservingSearch::Pattern;
+    else throw UsageError{"--search expects gradient or pattern, found " + *search};
+  }
   const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const bool quiet = o.flag("quiet");
   StageProgress progress(quiet);
@@ -120,6 +125,7 @@ int run_map(const Args& args) {
   // Inputs.
   TetMesh model;
   VolumeTargetSpec spec;
+  const auto t_read = std::chrono::steady_clock::now();
   try {
     model = read_mesh_with_digest(model_path, run.model_sha256, &run.model_format);
     spec = read_volume_target(*target_path, run.target_files, run.target_notes);
@@ -129,6 +135,7 @@ int run_map(const Args& args) {
     return kUnreadable;
   }
   run.spec = spec;
+  run.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
 
   // The pipeline.
   VsdmResult result;
@@ -142,6 +149,7 @@ int run_map(const Args& args) {
   progress.end_line();
 
   // Write, read back, certify what was read.
+  const auto t_write = std::chrono::steady_clock::now();
   try {
     write_mesh(out_path, result.mapped);
   } catch (const ParseError& e) {
@@ -157,6 +165,7 @@ int run_map(const Args& args) {
     std::fprintf(stderr, "vsdm map: reading back %s failed: %s\n", out_path.c_str(), e.what());
     return kInternal;
   }
+  run.write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count();
   run.same_connectivity = written.tets == model.tets && written.labels == model.labels &&
                           written.points.size() == model.points.size();
   const auto t_cert = std::chrono::steady_clock::now();

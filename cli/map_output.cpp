@@ -98,17 +98,18 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
   for (const std::string& n : run.target_notes) t += "  note       " + n + "\n";
   t += "  align      x -> " + fmt("%.6g", r.alignment.scale) + " (x - " + point_text(r.alignment.from) + ") + " +
        point_text(r.alignment.to) + "\n";
-  t += "  seed       " + std::to_string(run.options.seed) + ", mu_v " + fmt("%.3g", run.options.mu_v) + "\n";
-  t += "\n  step  non-positive  constrained  OMS folded  IMS folded  min q    min rho  rho<.01   time      what\n";
+  t += "  seed       " + std::to_string(run.options.seed) + ", mu_v " + fmt("%.3g", run.options.mu_v) + ", " +
+       std::to_string(r.threads) + (r.threads == 1 ? " thread" : " threads") + "\n";
+  t += "\n  step  non-positive  constrained  OMS folded  IMS folded  min q    min rho  rho<.01   time      cpu        what\n";
   for (const VsdmStage& s : r.stages) {
     std::size_t ims = 0;
     for (const FoldCensus& f : s.ims_folds) ims += f.folded();
     char line[256];
-    std::snprintf(line, sizeof line, "  %-5s %12zu %12zu %11s %11s  %-8.2g %-8.2g %7zu %7.2f s   %s\n", s.name.c_str(),
-                  non_positive(s.census), s.constrained_non_positive,
+    std::snprintf(line, sizeof line, "  %-5s %12zu %12zu %11s %11s  %-8.2g %-8.2g %7zu %7.2f s %7.2f s   %s\n",
+                  s.name.c_str(), non_positive(s.census), s.constrained_non_positive,
                   s.has_oms_folds ? std::to_string(s.oms_folds.folded()).c_str() : "-",
                   s.ims_folds.empty() ? "-" : std::to_string(ims).c_str(), s.min_mean_ratio, s.min_volume_share,
-                  s.volume_share_below_floor, s.seconds, s.title.c_str());
+                  s.volume_share_below_floor, s.seconds, s.cpu_seconds, s.title.c_str());
     t += line;
     for (const std::string& n : s.notes) t += "                " + n + "\n";
   }
@@ -153,7 +154,15 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
   if (!run.vtu_path.empty())
     t += "  vtu        " + run.vtu_path + ": Float64 points (the doubles certified); a float32 copy " +
          (run.quality.mapped.float32.certified() ? "would still certify" : "would NOT certify (see float32 above)") + "\n";
-  t += "  time       " + fmt("%.1f s", run.seconds) + ", peak memory " + fmt("%.0f MB", run.peak_mib) + "\n";
+  double steps = 0, censuses = 0;
+  for (const VsdmStage& s : r.stages) {
+    steps += s.seconds;
+    censuses += s.census_seconds;
+  }
+  t += "  time       " + fmt("%.1f s", run.seconds) + " on " + std::to_string(r.threads) + " threads: read " +
+       fmt("%.2f s", run.read_seconds) + ", check " + fmt("%.2f s", r.check_seconds) + ", steps " + fmt("%.2f s", steps) +
+       " (censuses after them " + fmt("%.2f s", censuses) + "), write and read back " + fmt("%.2f s", run.write_seconds) +
+       ", certify " + fmt("%.2f s", run.certify_seconds) + "; peak memory " + fmt("%.0f MB", run.peak_mib) + "\n";
   if (!run.certified && !r.failure.empty()) t += "  why        " + r.failure + "\n";
   t += "  verdict    " + run.verdict() + "\n";
   return t;
@@ -188,7 +197,8 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("inner_margin").value(run.options.inner_margin);
   j.key("preserving_sweeps").value(static_cast<std::uint64_t>(run.options.preserving_sweeps));
   j.key("inner_attempts").value(static_cast<std::uint64_t>(run.options.inner_attempts));
-  j.key("threads").value(static_cast<std::uint64_t>(run.options.threads));
+  j.key("threads").value(static_cast<std::uint64_t>(r.threads));  // used
+  j.key("threads_requested").value(static_cast<std::uint64_t>(run.options.threads));  // 0: every core
   j.key("quality_passes").value(static_cast<std::uint64_t>(run.options.quality_passes));
   j.key("quality_goal").value(run.options.quality_goal);
   j.end_object();
@@ -235,6 +245,8 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
     j.key("name").value(s.name);
     j.key("title").value(s.title);
     j.key("seconds").value(s.seconds);
+    j.key("census_seconds").value(s.census_seconds);
+    j.key("cpu_seconds").value(s.cpu_seconds);
     j.key("moves").value(static_cast<std::uint64_t>(s.moves));
     j.key("census");
     write_census_json(j, s.census, run.max_ids);
@@ -309,6 +321,9 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
     j.key("float32_copy_certifies").value(run.quality.mapped.float32.certified()).end_object();
   }
   j.key("seconds").value(run.seconds);
+  j.key("read_seconds").value(run.read_seconds);
+  j.key("check_seconds").value(r.check_seconds);
+  j.key("write_seconds").value(run.write_seconds);
   j.key("certify_seconds").value(run.certify_seconds);
   j.key("peak_rss_mib").value(run.peak_mib);
   j.key("certified").value(run.certified);

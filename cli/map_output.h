@@ -28,7 +28,7 @@ struct MapRun {
   MapQuality quality;                ///< of the file read back, against the model (docs/quality.md)
   std::string vtu_path;              ///< --vtu, when written (Float64 points)
   bool certified = false;
-  double certify_seconds = 0, seconds = 0, peak_mib = 0;
+  double read_seconds = 0, write_seconds = 0, certify_seconds = 0, seconds = 0, peak_mib = 0;
   /// One line starting with CERTIFIED or NOT CERTIFIED.
   std::string verdict() const;
 };

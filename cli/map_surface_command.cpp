@@ -280,6 +280,7 @@ int run_map_surface(const Args& args) {
   opt.m2.max_sweeps = static_cast<std::size_t>(o.int_value("m2-max-sweeps", static_cast<std::int64_t>(opt.m2.max_sweeps), 0, 100000000));
   opt.m4.max_sweeps = static_cast<std::size_t>(o.int_value("m4-sweeps", static_cast<std::int64_t>(opt.m4.max_sweeps), 0, 100000));
   opt.run_m4 = !o.flag("no-m4");
+  opt.m4.threads = static_cast<unsigned>(o.int_value("threads", 0, 0, 256));
   const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   const bool quiet = o.flag("quiet");
 

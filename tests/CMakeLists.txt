@@ -24,11 +24,14 @@ add_executable(test_kernel
   kernel/mesh/topology.cpp
   kernel/mesh/surface_topology.cpp
   kernel/mesh/validation.cpp
+  kernel/mesh/vertex_colouring.cpp
+  kernel/parallel/thread_pool.cpp
   kernel/generate/cube_mesh.cpp
   kernel/exact/orientation.cpp
   kernel/exact/census.cpp
   kernel/exact/inversion_margin.cpp
   kernel/exact/float32_census.cpp
+  kernel/exact/orientation_filter.cpp
   kernel/link/link_kernel.cpp
   kernel/link/exact_lp.cpp
   kernel/link/kernel_polytope.cpp
@@ -91,6 +94,7 @@ add_executable(test_mapping
   mapping/volume/preserving_map.cpp
   mapping/volume/quality_optimization.cpp
   mapping/metrics/volume_distortion.cpp
+  mapping/metrics/face_angles.cpp
   mapping/metrics/surface_distance.cpp
   mapping/metrics/distribution.cpp
   mapping/metrics/tet_quality.cpp

@@ -1,5 +1,7 @@
 #include "mapping/pipeline/vsdm_pipeline.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +13,7 @@
 #include "kernel/mesh/validation.h"
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/certificate/map_certificate.h"
+#include "kernel/parallel/thread_pool.h"
 #include "mapping/volume/preserving_map.h"
 #include "mapping/volume/quality_optimization.h"
 #include "mapping/volume/relaxation.h"
@@ -42,6 +45,15 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU seconds of the process so far, all threads (with the wall clock, it
+// shows how many cores a step kept busy).
+double cpu_seconds() {
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
 
 std::string fmt(double x, int digits = 3) {
   std::ostringstream s;
@@ -189,7 +201,7 @@ class Pipeline {
   void align();
   void stage_done(VsdmStage& st, Clock::time_point t0);
   MsdmResult map_surface(const std::string& step, const SubSurface& s, const TargetSurface& target,
-                         const ConstrainedTets& ct, std::uint64_t seed) const;
+                         const ConstrainedTets& ct, std::uint64_t seed, unsigned threads) const;
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void correct(const std::string& name, bool with_inner);
@@ -204,6 +216,8 @@ class Pipeline {
   const VolumeTargetSpec& spec_;
   const VsdmOptions& opt_;
   VsdmResult r_;
+  std::unique_ptr<ThreadPool> pool_;         // r_.threads threads: the census after every step
+  double cpu_mark_ = 0;                      // process CPU seconds when the last step's censuses ended
   MeshTopology topo_;
   TetMesh aligned_;                          // the model after the similarity transform
   std::unique_ptr<TargetSurface> outer_;
@@ -229,7 +243,9 @@ void Pipeline::check_input() {
   }
   ValidationOptions vo;
   for (const InnerTargetSpec& s : spec_.inner) vo.structures.push_back(s.labels);
-  const MeshValidation val = validate_mesh(model_, vo);
+  vo.threads = r_.threads;
+  // The topology validation builds is the pipeline's (a mappable mesh has one).
+  const MeshValidation val = validate_mesh(model_, vo, &topo_);
   if (!val.valid()) {
     std::string msg = "the model is not a valid tet mesh:";
     bool order_only = true;
@@ -256,7 +272,7 @@ void Pipeline::check_input() {
       msg += "; vsdm prepare repairs the structures' surfaces by relabelling the fewest tets";
     throw VsdmInputError(msg);
   }
-  const Census c = exact_census(model_);
+  const Census c = exact_census(model_, *pool_);
   if (c.mirrored())
     throw VsdmInputError("every tet of the model is negative (exact predicates): its vertex order is mirrored; vsdm "
                          "prepare reorients it");
@@ -267,7 +283,9 @@ void Pipeline::check_input() {
 
 void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
   st.seconds = seconds_since(t0);
-  st.census = exact_census(r_.mapped);
+  st.cpu_seconds = cpu_seconds() - cpu_mark_;
+  const auto t1 = Clock::now();
+  st.census = exact_census(r_.mapped, *pool_);
   if (st.name != "align") {
     st.has_oms_folds = true;
     st.oms_folds = FoldTest(*outer_).census(r_.mapped.points, oms_tris_);
@@ -280,6 +298,8 @@ void Pipeline::stage_done(VsdmStage& st, Clock::time_point t0) {
   st.min_mean_ratio = q.empty() ? 0.0 : *std::min_element(q.begin(), q.end());
   st.min_volume_share = rho.empty() ? 0.0 : *std::min_element(rho.begin(), rho.end());
   st.volume_share_below_floor = static_cast<std::size_t>(std::count_if(rho.begin(), rho.end(), [](double x) { return x < 0.01; }));
+  st.census_seconds = seconds_since(t1);
+  cpu_mark_ = cpu_seconds();
   progress(st.name, 1.0,
            std::to_string(st.census.zero + st.census.negative) + " non-positive tets, " + fmt(st.seconds) + " s");
   if (opt_.on_stage) opt_.on_stage(st, r_.mapped);
@@ -332,7 +352,7 @@ void Pipeline::align() {
 }
 
 MsdmResult Pipeline::map_surface(const std::string& step, const SubSurface& s, const TargetSurface& target,
-                                 const ConstrainedTets& ct, std::uint64_t seed) const {
+                                 const ConstrainedTets& ct, std::uint64_t seed, unsigned threads) const {
   std::vector<Point3> pts;
   pts.reserve(s.global.size());
   for (const std::int32_t g : s.global) pts.push_back(r_.mapped.points[g]);
@@ -341,6 +361,7 @@ MsdmResult Pipeline::map_surface(const std::string& step, const SubSurface& s, c
   cons.validate_m2 = false;
   MsdmOptions mo = opt_.msdm;
   mo.seed = seed;
+  mo.m4.threads = threads;
   mo.on_stage = [&](const StageReport& sr) {
     progress(step, -1, sr.name + " " + sr.title + ": " + std::to_string(sr.folds.folded()) + " folded faces, " +
                            fmt(sr.seconds) + " s");
@@ -355,7 +376,7 @@ void Pipeline::v1() {
   st.title = "mSDM of the OMS onto the OTS";
   const SubSurface s = sub_surface(r_.mapped.points.size(), oms_tris_);
   const ConstrainedTets ct(r_.mapped, topo_, oms_);
-  const MsdmResult m = map_surface("v1", s, *outer_, ct, opt_.seed);
+  const MsdmResult m = map_surface("v1", s, *outer_, ct, opt_.seed, r_.threads);
   for (std::size_t i = 0; i < s.global.size(); ++i) r_.mapped.points[s.global[i]] = m.points[i];
   st.msdm = m.stages;
   st.moves = s.global.size();
@@ -369,10 +390,12 @@ void Pipeline::relax(const std::string& name, const std::vector<std::uint8_t>& f
   st.name = name;
   st.title = name == "v2" ? "relaxation of the non-OMS vertices" : "relaxation of the inner vertices";
   progress(name, 0, "harmonic solve");
-  const RelaxationReport rr = relax_to_centroids(r_.mapped, topo_, fixed);
+  RelaxationOptions ro;
+  ro.threads = r_.threads;
+  const RelaxationReport rr = relax_to_centroids(r_.mapped, topo_, fixed, ro);
   st.moves = rr.free_vertices;
-  st.notes.push_back("fixed point of the centroid sweeps by a sparse solve (Eigen conjugate gradient, incomplete "
-                     "Cholesky): " + std::to_string(rr.iterations) + " iterations, relative residual " +
+  st.notes.push_back("fixed point of the centroid sweeps by a sparse solve (conjugate gradient, Eigen's incomplete "
+                     "Cholesky, the three coordinates concurrently): " + std::to_string(rr.iterations) + " iterations, relative residual " +
                      fmt(rr.residual) + ", fixed-point error " + fmt(rr.fixed_point_error));
   stage_done(st, t0);
 }
@@ -431,23 +454,28 @@ VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<s
   st.name = name;
   st.title = name == "v4" ? "angle- and volume-preserving mapping, OMS fixed"
                           : "angle- and volume-preserving mapping, OMS and IMS fixed";
-  const VolumeDistortion before = volume_distortion(aligned_, r_.mapped);
+  const VolumeDistortion before = volume_distortion(aligned_, r_.mapped, r_.threads);
   PreservingOptions po;
   po.mu_v = opt_.mu_v;
   po.fixed = fixed;
   po.seed = opt_.seed + (name == "v4" ? 4 : 8);
   po.max_sweeps = opt_.preserving_sweeps;
+  po.threads = r_.threads;
+  po.search = opt_.preserving_search;
   po.progress = [&](std::size_t sweep, std::size_t moves, double energy) {
     progress(name, static_cast<double>(sweep) / static_cast<double>(po.max_sweeps),
              "sweep " + std::to_string(sweep) + ": " + std::to_string(moves) + " moves, E_v " + fmt(energy, 6));
   };
   const PreservingReport pr = preserve_angles_volumes(r_.mapped, aligned_, topo_, po);
-  const VolumeDistortion after = volume_distortion(aligned_, r_.mapped);
+  const VolumeDistortion after = volume_distortion(aligned_, r_.mapped, r_.threads);
   st.moves = pr.moves;
   st.energy_before = pr.energy_before;
   st.energy_after = pr.energy_after;
-  st.notes.push_back(std::to_string(pr.sweeps) + " sweeps, " + std::to_string(pr.moves) + " moves (" +
-                     std::to_string(pr.refused) + " trials refused by the exact test), psi_v " + fmt(pr.psi_v) +
+  st.notes.push_back(std::to_string(pr.sweeps) + " sweeps, " + std::to_string(pr.moves) + " moves of " +
+                     std::to_string(pr.trials) + " trials (" + std::to_string(pr.refused) +
+                     " refused by the exact test; " + std::to_string(pr.exact_calls) +
+                     " orientations past the filter), " + std::to_string(pr.colours) + " colours on " +
+                     std::to_string(pr.threads) + " threads, psi_v " + fmt(pr.psi_v) +
                      ", E_v " + fmt(pr.energy_before, 6) + " -> " + fmt(pr.energy_after, 6) +
                      (pr.converged ? "" : " (sweep limit reached)"));
   st.notes.push_back("r_angle " + fmt(before.r_angle) + " -> " + fmt(after.r_angle) + " %, r_vol " +
@@ -508,14 +536,17 @@ void Pipeline::v5(std::size_t attempt) {
   const ConstrainedTets ct(r_.mapped, topo_, constrained_);
   std::vector<MsdmResult> results(n);
   std::vector<std::string> errors(n);
+  // The runs share the threads (m4 of each on its share; the results do not
+  // depend on it).
+  const unsigned per_run = std::max(1u, r_.threads / static_cast<unsigned>(std::max<std::size_t>(1, n)));
   auto run_one = [&](std::size_t k) {
     try {
-      results[k] = map_surface("v5", subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt);
+      results[k] = map_surface("v5", subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt, per_run);
     } catch (const std::exception& e) {
       errors[k] = e.what();
     }
   };
-  unsigned threads = opt_.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : opt_.threads;
+  const unsigned threads = r_.threads;
   if (threads <= 1 || n <= 1) {
     for (std::size_t k = 0; k < n; ++k) run_one(k);
   } else {
@@ -655,9 +686,11 @@ void Pipeline::table() {
 }
 
 VsdmResult Pipeline::run() {
-  check_input();
+  const auto t0 = Clock::now();
+  r_.threads = resolve_threads(opt_.threads);
+  pool_ = std::make_unique<ThreadPool>(r_.threads);
+  check_input();  // builds topo_
   r_.mapped = model_;
-  topo_ = MeshTopology::build(model_);
   std::vector<std::vector<std::int32_t>> structures;
   for (const InnerTargetSpec& s : spec_.inner) structures.push_back(s.labels);
   r_.chords = find_chords(model_, topo_, structures, true);
@@ -674,6 +707,8 @@ VsdmResult Pipeline::run() {
   oms_tris_ = topo_.boundary_triangles();
   for (const InnerTargetSpec& s : spec_.inner) ims_tris_.push_back(label_set_surface(model_, topo_, s.labels));
   outer_ = make_outer_target(spec_);
+  r_.check_seconds = seconds_since(t0);
+  cpu_mark_ = cpu_seconds();
 
   align();
   v1();

@@ -139,6 +139,9 @@ struct AngleAreaOptions {
   /// E_s says. 0 turns a floor off.
   double area_floor = 0.01;
   double angle_floor = 0.05;
+  /// Threads that rank the trials of a colour of vertices (0: every core);
+  /// the result does not depend on it.
+  unsigned threads = 1;
 };
 
 /// What one stage did and the state it left, measured in one place.
