@@ -25,7 +25,10 @@ std::string short_hex(const std::string& h) { return h.substr(0, 16); }
 
 }  // namespace
 
-CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
+// The check of a file (given == nullptr) or of a mesh in memory that
+// `path` names and `given_sha256` digests (check_mesh).
+static CheckOutcome check(const std::string& path, const TetMesh* given, const std::string& given_sha256,
+                          const CheckOptions& opt) {
   CheckOutcome out;
   JsonWriter j;
   j.begin_object();
@@ -40,11 +43,18 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
   info.want_sha256 = true;
   const auto t_read = std::chrono::steady_clock::now();
   std::string read_error;
-  try {
-    mesh = read_mesh(path, &info);
-  } catch (const ParseError& e) {
-    read_error = e.what();
+  if (given) {
+    mesh = *given;
+    info.files.push_back({path, 0, given_sha256});
+  } else {
+    try {
+      mesh = read_mesh(path, &info);
+    } catch (const ParseError& e) {
+      read_error = e.what();
+      out.read_error_line = e.line();
+    }
   }
+  out.read_error = read_error;
   std::vector<std::pair<std::string, std::string>> files;  // path, sha256
   for (const ReadInfo::File& f : info.files) {
     bytes += f.bytes;
@@ -63,7 +73,11 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
     j.end_object();
   }
   j.end_array();
-  if (read_error.empty()) {
+  if (given) {
+    j.key("format").value("arrays");
+    j.key("format_version").value("");
+    j.key("notes").begin_array().end_array();
+  } else if (read_error.empty()) {
     j.key("format").value(to_string(info.format));
     j.key("format_version").value(info.version);
     j.key("notes").begin_array();
@@ -87,8 +101,11 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
     out.json = j.str();
     return out;
   }
-  text += "  input      " + std::string(to_string(info.format)) + " " + info.version + ", " + std::to_string(bytes) +
-          " bytes, sha256 " + short_hex(files.front().second) + "...\n";
+  if (given)
+    text += "  input      arrays in memory, sha256 " + short_hex(given_sha256) + "...\n";
+  else
+    text += "  input      " + std::string(to_string(info.format)) + " " + info.version + ", " + std::to_string(bytes) +
+            " bytes, sha256 " + short_hex(files.front().second) + "...\n";
   for (const std::string& n : info.notes) text += "  note       " + n + "\n";
 
   ValidationOptions vo;
@@ -160,6 +177,15 @@ CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& opt) {
   out.text = text + tbuf + "  verdict    " + out.verdict + "\n";
   out.json = j.str();
   return out;
+}
+
+CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& options) {
+  return check(path, nullptr, "", options);
+}
+
+CheckOutcome check_mesh(const TetMesh& mesh, const std::string& name, const std::string& sha256,
+                        const CheckOptions& options) {
+  return check(name, &mesh, sha256, options);
 }
 
 int run_check(const Args& args) {

@@ -57,10 +57,17 @@ struct CheckOutcome {
   bool valid = false;   ///< the mesh passed validation
   bool census_ran = false;
   Census census;        ///< the exact census of the file (when census_ran)
+  std::string read_error;           ///< why the file cannot be read (exit kUnreadable)
+  std::size_t read_error_line = 0;  ///< the line it names (0: the file as a whole)
 };
 
 /// Reads, validates and certifies one mesh file (the file, not a copy in
 /// memory). Never throws for bad input: that is exit code kUnreadable.
 CheckOutcome check_mesh_file(const std::string& path, const CheckOptions& options);
+/// The same check of a mesh in memory (the Python module's vsdm.check of
+/// arrays): `name` stands for the path in the reports, `sha256` for the
+/// digest of the file (docs/python.md says of which bytes).
+CheckOutcome check_mesh(const TetMesh& mesh, const std::string& name, const std::string& sha256,
+                        const CheckOptions& options);
 
 }  // namespace vsdm::cli

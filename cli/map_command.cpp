@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/map_job.h"
 #include "cli/map_output.h"
 #include "cli/model_output.h"
 #include "cli/options.h"
@@ -67,10 +68,9 @@ class StageProgress {
 }  // namespace
 
 int run_map(const Args& args) {
-  const Options o(args,
-                  {"target", "output", "report", "vtu", "seed", "threads", "mu-v", "fill", "sweeps", "inner-margin", "inner-attempts",
-                   "max-ids"},
-                  {"quiet"});
+  std::vector<std::string> values{"target", "output", "report", "vtu"};
+  values.insert(values.end(), map_setting_values().begin(), map_setting_values().end());
+  const Options o(args, values, map_setting_flags());
   if (o.positional().size() != 1) throw UsageError{"map takes one model (a labelled tet mesh)"};
   const std::string& model_path = o.positional()[0];
   const auto target_path = o.value("target");
@@ -94,17 +94,10 @@ int run_map(const Args& args) {
       if (outputs[a] == outputs[b]) throw UsageError{"two outputs are the same file: " + outputs[a]};
   }
 
-  VsdmOptions opt;
-  opt.seed = static_cast<std::uint64_t>(o.int_value("seed", 1, 0, INT64_MAX));
-  opt.threads = static_cast<unsigned>(o.int_value("threads", 1, 0, 256));
-  opt.mu_v = o.double_value("mu-v", 0.5, 0.0, 1.0);
-  opt.fill = o.double_value("fill", opt.fill, 0.05, 1.0);
-  opt.preserving_sweeps = static_cast<std::size_t>(o.int_value("sweeps", static_cast<std::int64_t>(opt.preserving_sweeps), 0, 100000));
-  opt.inner_margin = o.double_value("inner-margin", opt.inner_margin, 0.0, 0.5);
-  opt.inner_attempts = static_cast<std::size_t>(
-      o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
-  const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
-  const bool quiet = o.flag("quiet");
+  const MapSettings settings = map_settings(o);
+  VsdmOptions opt = settings.pipeline;
+  const std::size_t max_ids = settings.max_ids;
+  const bool quiet = settings.quiet;
   StageProgress progress(quiet);
   opt.progress = [&](const std::string& s, double f, const std::string& t) { progress(s, f, t); };
   const auto t0 = std::chrono::steady_clock::now();
@@ -156,19 +149,7 @@ int run_map(const Args& args) {
     std::fprintf(stderr, "vsdm map: reading back %s failed: %s\n", out_path.c_str(), e.what());
     return kInternal;
   }
-  run.same_connectivity = written.tets == model.tets && written.labels == model.labels &&
-                          written.points.size() == model.points.size();
-  const auto t_cert = std::chrono::steady_clock::now();
-  const MeshTopology topo = MeshTopology::build(written);
-  const std::unique_ptr<TargetSurface> outer = make_outer_target(spec);
-  std::vector<EllipsoidTarget> inner_targets;
-  for (const EllipsoidPose& p : result.inner_targets) inner_targets.push_back(make_ellipsoid_target(p));
-  std::vector<InnerStructure> structures;
-  for (std::size_t k = 0; k < inner_targets.size(); ++k)
-    structures.push_back({spec.inner[k].labels, label_set_surface(written, topo, spec.inner[k].labels), &inner_targets[k]});
-  run.certificate = certify_volume_map(written, topo, *outer, structures);
-  run.certify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
-  run.certified = run.certificate.certified() && run.same_connectivity;
+  certify_map(model, written, result, run);
   if (run.certificate.certified() && !result.all_positive) {
     std::fprintf(stderr, "vsdm map: internal inconsistency: the pipeline reports non-positive tets, the file none\n");
     return kInternal;

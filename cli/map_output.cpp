@@ -126,7 +126,7 @@ std::string map_text(const MapRun& run, const VsdmResult& r) {
   }
   // Certificate.
   t += "\n  output     " + run.out_path + ", sha256 " + run.out_sha256.substr(0, 16) + "...\n";
-  t += "  certificate (of the file read back, " + fmt("%.2f s", run.certify_seconds) + ")\n";
+  t += "  certificate (of " + run.certified_what + ", " + fmt("%.2f s", run.certify_seconds) + ")\n";
   t += census_text(run.certificate.census, run.max_ids);
   const SurfaceCertificate& b = run.certificate.boundary;
   t += "  OMS        largest distance to the OTS " + fmt("%.3g", b.max_distance) + " (tolerance " +
@@ -256,7 +256,7 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("output").begin_object().key("path").value(run.out_path).key("sha256").value(run.out_sha256);
   j.key("same_connectivity").value(run.same_connectivity).end_object();
   j.key("certificate").begin_object();
-  j.key("of").value("the file read back");
+  j.key("of").value(run.certified_what);
   j.key("census");
   write_census_json(j, run.certificate.census, run.max_ids);
   const SurfaceCertificate& b = run.certificate.boundary;

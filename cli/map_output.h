@@ -23,6 +23,9 @@ struct MapRun {
   VsdmOptions options;
   std::size_t max_ids = 20;
   VolumeMapCertificate certificate;  ///< of the file read back
+  /// What was certified, for the reports: vsdm map certifies the file read
+  /// back, the Python module the arrays it returns.
+  std::string certified_what = "the file read back";
   bool same_connectivity = false;    ///< the file has the model's tets, labels and vertex count
   bool certified = false;
   double certify_seconds = 0, seconds = 0, peak_mib = 0;
