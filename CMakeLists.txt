@@ -14,6 +14,12 @@ endif()
 option(VSDM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(VSDM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(VSDM_BUILD_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+option(VSDM_BUILD_PYTHON "Build the Python module vsdm (python/; needs python3-pybind11, pybind11-dev)" ON)
+# The Python module is a shared object holding the static libraries: they
+# must be position-independent code.
+if(VSDM_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # CGAL must never silently drop its own checks into nothing: we keep them as
 # they are in Release (NDEBUG) and never rely on CGAL assertions for results.
@@ -40,4 +46,7 @@ if(VSDM_BUILD_BENCH)
 endif()
 if(VSDM_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(VSDM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

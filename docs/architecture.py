@@ -21,6 +21,7 @@ INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 # What each room holds, for the picture (one line each).
 ROOMS = {
     'cli': 'the vsdm tool: options, reports, commands',
+    'python': 'the Python module vsdm (numpy arrays)',
     'io/common': 'text scanning, round-trip doubles, atomic files, SHA-256',
     'io/mesh': 'tet meshes: MEDIT, VTK, VTU, Gmsh, TetGen',
     'io/surface': 'triangle surfaces: OFF, OBJ, STL',
@@ -42,23 +43,29 @@ ROOMS = {
 }
 
 
+# The top layer holds the interfaces: the tool (cli/) and the Python module
+# (python/), which converts arrays and reports what the tool reports.
+INTERFACES = ('cli', 'python')
+
+
 def room_of(path):
     parts = path.split('/')
-    if parts[0] == 'cli':
-        return 'cli'
+    if parts[0] in INTERFACES:
+        return parts[0]
     if parts[0] in LIBRARIES:
         return parts[0] if len(parts) == 2 else parts[0] + '/' + parts[1]
     return None
 
 
 def layer_of(room):
-    return room.split('/')[0]
+    top = room.split('/')[0]
+    return 'cli' if top in INTERFACES else top
 
 
 def scan():
     """room -> {room it includes: [(file, header), ...]}"""
     graph = {}
-    for top in ('cli',) + LIBRARIES:
+    for top in INTERFACES + LIBRARIES:
         for folder, _, files in os.walk(os.path.join(ROOT, top)):
             for name in sorted(files):
                 if not name.endswith(('.h', '.cpp', '.in')):
@@ -78,7 +85,8 @@ def scan():
 
 def violations(graph):
     """Dependencies that break the layers: kernel uses nothing of vsdm; io and
-    mapping use the kernel only (never each other); nothing uses cli."""
+    mapping use the kernel only (never each other); nothing below uses the
+    interfaces (cli/, python/)."""
     allowed = {'kernel': {'kernel'}, 'io': {'kernel', 'io'}, 'mapping': {'kernel', 'mapping'},
                'cli': {'kernel', 'io', 'mapping', 'cli'}}
     bad = []
@@ -158,7 +166,7 @@ def svg(graph):
     box_w, box_h, gap_x, gap_y = 212, 46, 16, 30
     pos = {}
     # Layers top to bottom: cli, then io and mapping side by side, then kernel.
-    bands = [('cli', ['cli']), ('io', [r for r in rooms if layer_of(r) == 'io']),
+    bands = [('cli', [r for r in rooms if layer_of(r) == 'cli']), ('io', [r for r in rooms if layer_of(r) == 'io']),
              ('mapping', [r for r in rooms if layer_of(r) == 'mapping']),
              ('kernel', [r for r in rooms if layer_of(r) == 'kernel'])]
     x0, y = 20, 60
@@ -180,7 +188,11 @@ def svg(graph):
                 pos[r] = (left + j * (box_w + gap_x), top + i * (box_h + gap_y))
 
     band_tops['cli'] = y
-    place('cli', x0 + arch_w / 2 - box_w / 2 - 20, y + 24)
+    # The interfaces side by side in one row, centred.
+    top_row = [r for row in layout['cli'] for r in row]
+    top_w = len(top_row) * (box_w + gap_x) - gap_x
+    for j, r in enumerate(sorted(top_row)):
+        pos[r] = (x0 + arch_w / 2 - top_w / 2 + j * (box_w + gap_x), y + 24)
     y += 24 + box_h + 40
     band_tops['mid'] = y
     place('io', x0 + 10, y + 24)
@@ -214,7 +226,7 @@ def svg(graph):
                    % (left, top, right - left, bottom - top, COLOURS[layer], EDGE[layer]))
         out.append('<text x="%d" y="%d" font-size="13" font-weight="bold" fill="%s">%s</text>'
                    % (left + 8, top + 17, EDGE[layer], esc(label)))
-    band('cli/: thin; uses io/ and mapping/', 'cli', band_tops['cli'], band_tops['cli'] + 24 + box_h + 12)
+    band('cli/ and python/: the tool and the Python module, thin; use io/ and mapping/', 'cli', band_tops['cli'], band_tops['cli'] + 24 + box_h + 12)
     io_right = x0 + 10 + width_cols['io'] * (box_w + gap_x) + 10
     band('io/: formats and organ models (uses kernel/)', 'io', band_tops['mid'], band_tops['kernel'] - 14, x0, io_right)
     band('mapping/: mSDM and vSDM (uses kernel/)', 'mapping', band_tops['mid'], band_tops['kernel'] - 14, io_right + 10, x0 + arch_w)
