@@ -18,7 +18,7 @@ BALL = {"outer": {"type": "sphere", "center": [0, 0, 0], "radius": 1},
 
 
 def tool():
-    path = os.environ.get("VSDM_BINARY") or os.path.join(ROOT, "build", "cli", "vsdm")
+    path = os.path.abspath(os.environ.get("VSDM_BINARY") or os.path.join(ROOT, "build", "cli", "vsdm"))
     if not os.access(path, os.X_OK):
         pytest.fail("the vsdm tool is needed beside the module: set VSDM_BINARY (not found: %s)" % path)
     return path
