@@ -93,7 +93,9 @@ py::tuple read_mesh_py(const std::string& path) {
 
 void write_mesh_py(const std::string& path, py::handle points, py::handle tets, py::handle labels, py::handle cell_data) {
   const TetMesh mesh = mesh_from_arrays(points, tets, labels);
-  require_indices_in_range_and_finite(mesh);  // a file that readers refuse is never written
+  // A file that readers refuse is never written.
+  if (mesh.tets.empty()) throw InputFailure("tets: a mesh file needs at least one tet");
+  require_indices_in_range_and_finite(mesh);
   MeshFields fields;
   if (!cell_data.is_none()) {
     for (const auto& kv : cell_data.cast<py::dict>()) {

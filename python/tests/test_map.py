@@ -108,13 +108,17 @@ def test_bad_targets_raise_input_error(phantom, target, message):
         vsdm.map(points, tets, labels, target, quiet=True)
 
 
-def test_a_target_file_and_numpy_numbers_work_as_the_dict(phantom, tmp_path, py_map):
+def test_a_target_file_and_numpy_numbers_work_as_the_dict(phantom, tmp_path, capfd):
     """Same target given as a file, with numpy numbers in a dict: same result
-    (sweeps=0 keeps it short: only the result's agreement matters here)."""
+    (sweeps=0 keeps it short: only the result's agreement matters here);
+    without quiet, progress lines on stderr."""
     points, tets, labels = vsdm.read_mesh(phantom)
     target = tmp_path / "t.json"
     target.write_text(json.dumps(BALL))
-    a, ra = vsdm.map(points, tets, labels, str(target), sweeps=0, quiet=True)
+    a, ra = vsdm.map(points, tets, labels, str(target), sweeps=0)
+    progress = capfd.readouterr().err.splitlines()
+    steps = {line.split()[3] for line in progress if line.startswith("vsdm.map: ")}
+    assert {"v1", "v4", "v8"} <= steps, progress[:5]
     np_target = {"outer": {"type": "sphere", "center": np.zeros(3), "radius": np.float64(1)},
                  "inner": [{"label": np.int32(12), "shape": "auto"}, {"label": 51, "shape": "auto"}]}
     b, rb = vsdm.map(points, tets, labels, np_target, sweeps=np.int64(0), quiet=True)
