@@ -29,7 +29,8 @@ if(VSDM_BUILD_TESTS)
   # The pytest suite (python/tests/), with the tool beside it for the
   # comparisons with the command line.
   add_test(NAME python
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_BINARY_DIR}/pytest-python
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(python PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;VSDM_BINARY=$<TARGET_FILE:vsdm>;VSDM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"

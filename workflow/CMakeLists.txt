@@ -7,7 +7,8 @@ else()
   find_program(VSDM_WORKFLOW_PYTHON python3 REQUIRED)
 endif()
 add_test(NAME workflow
-         COMMAND ${VSDM_WORKFLOW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+         COMMAND ${VSDM_WORKFLOW_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_BINARY_DIR}/pytest-workflow
+                 ${CMAKE_CURRENT_SOURCE_DIR}/tests
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(workflow PROPERTIES
   ENVIRONMENT "VSDM_BINARY=$<TARGET_FILE:vsdm>;VSDM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
