@@ -5,8 +5,10 @@
 // released while the libraries work (reading, writing, census, check, map).
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,21 +49,43 @@ std::function<void(const std::string&, double, const std::string&)> progress_lin
   };
 }
 
+// v as a Python int when it is an integer (Python's or numpy's, not a bool,
+// not an array), else nullopt.
+std::optional<py::int_> as_integer(py::handle v) {
+  if (py::isinstance<py::bool_>(v) || !PyIndex_Check(v.ptr())) return std::nullopt;
+  PyObject* i = PyNumber_Index(v.ptr());  // an array of several values has __index__ and refuses
+  if (!i) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  return py::reinterpret_steal<py::int_>(i);
+}
+
+bool is_integer(py::handle v) { return as_integer(v).has_value(); }
+
+// A label: an integer in int32 range (InputFailure otherwise).
+std::int32_t label_of(py::handle v) {
+  if (const auto i = as_integer(v)) {
+    int overflow = 0;
+    const long long x = PyLong_AsLongLongAndOverflow(i->ptr(), &overflow);
+    if (!overflow && x >= INT32_MIN && x <= INT32_MAX) return static_cast<std::int32_t>(x);
+  }
+  throw InputFailure("inner: expected labels (int32) or lists of labels, found " + std::string(py::repr(v)));
+}
+
 // --inner label sets from Python: 12, [12, 51] (two structures) or
 // [[4, 43], 12] (the first of two labels).
 std::vector<std::vector<std::int32_t>> label_sets(py::handle inner) {
   std::vector<std::vector<std::int32_t>> sets;
   if (inner.is_none()) return sets;
-  if (py::isinstance<py::int_>(inner)) return {{inner.cast<std::int32_t>()}};
+  if (is_integer(inner)) return {{label_of(inner)}};
+  if (!py::isinstance<py::iterable>(inner) || py::isinstance<py::str>(inner)) label_of(inner);  // throws
   for (py::handle item : inner) {
     std::vector<std::int32_t> s;
-    if (py::isinstance<py::int_>(item)) s.push_back(item.cast<std::int32_t>());
+    if (is_integer(item) || !py::isinstance<py::iterable>(item) || py::isinstance<py::str>(item))
+      s.push_back(label_of(item));
     else
-      for (py::handle l : item) {
-        if (!py::isinstance<py::int_>(l))
-          throw InputFailure("inner: expected labels (int) or lists of labels, found " + std::string(py::repr(l)));
-        s.push_back(l.cast<std::int32_t>());
-      }
+      for (py::handle l : item) s.push_back(label_of(l));
     if (s.empty()) throw InputFailure("inner: an empty label set");
     sets.push_back(std::move(s));
   }
@@ -166,10 +190,9 @@ py::dict check_py(py::handle mesh_or_path, py::handle tets, py::handle labels, p
 // in decimal, a float as its repr, the shortest decimal that reads back as
 // the same double.
 std::string number_text(py::handle v, const std::string& key) {
-  if (!py::isinstance<py::bool_>(v)) {
-    if (PyIndex_Check(v.ptr())) return py::str(py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr())));
-    if (PyFloat_Check(v.ptr()) || py::hasattr(v, "__float__")) return py::repr(py::float_(py::reinterpret_borrow<py::object>(v)));
-  }
+  if (const auto i = as_integer(v)) return py::str(py::handle(*i));
+  if (!py::isinstance<py::bool_>(v) && (PyFloat_Check(v.ptr()) || py::hasattr(v, "__float__")))
+    return py::repr(py::float_(py::reinterpret_borrow<py::object>(v)));
   throw InputFailure(key + ": expected a number, found " + std::string(py::repr(v)));
 }
 

@@ -76,9 +76,21 @@ def test_an_unreadable_file_raises_file_error_with_the_tools_message(tmp_path):
         vsdm.check(tmp_path / "missing.mesh")  # a pathlib.Path works too
 
 
-def test_bad_arguments_raise_input_error(phantom):
+def test_inner_takes_labels_and_label_sets_of_any_integer_type(phantom):
+    ref = vsdm.check(phantom, inner=[12, 51])["topology"]
+    assert vsdm.check(phantom, inner=[np.int64(12), [np.uint8(51)]])["topology"] == ref
+    assert vsdm.check(phantom, inner=np.array([12, 51]))["topology"] == ref
+    one = vsdm.check(phantom, inner=np.int32(12))
+    assert one["certified"] and len(one["topology"]["structures"]) == 1
+
+
+@pytest.mark.parametrize("inner", [[[]], "12", [12.5], [2 ** 40], [True], 3.0])
+def test_bad_inner_raises_input_error(phantom, inner):
     with pytest.raises(vsdm.InputError, match="inner"):
-        vsdm.check(phantom, inner=[[]])
+        vsdm.check(phantom, inner=inner)
+
+
+def test_bad_arguments_raise_input_error(phantom):
     with pytest.raises(vsdm.InputError, match="takes no tets"):
         vsdm.check(phantom, np.zeros((1, 4), np.int32))
     with pytest.raises(vsdm.InputError, match="max_ids"):
