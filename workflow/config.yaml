@@ -1,8 +1,9 @@
 # Defaults of workflow/Snakefile (docs/cohorts.md); override any key with
 # --config KEY=VALUE or --configfile FILE.
 
-# The folder of segmentations: one subject per file (.inr, .inr.gz; the
-# subject is the file name without its extension).
+# The folder of segmentations: one subject per file (.inr, .inr.gz, .nii,
+# .nii.gz, .hdr, .mgz, .mgh; the subject is the file name without its
+# extension).
 images: images
 # The output folder: summary.tsv, and per subject its models, reports,
 # mapped mesh and logs.
