@@ -122,6 +122,7 @@ def test_the_slurm_profile_submits_each_step_with_its_resources(local_run, tmp_p
     images.mkdir()
     for s in ("sub-01", "sub-03"):
         os.symlink(root / "cohort" / "images" / (s + ".inr.gz"), images / (s + ".inr.gz"))
+    (images / "sub-01.json").write_text("{}\n")  # a BIDS sidecar: not a subject
     fake = tmp_path / "slurm"
     fake.mkdir()
     # CI=true: Snakemake polls the job states every second, not every ten
