@@ -120,9 +120,17 @@ def main(argv):
     ap.add_argument("--out", default=HERE)
     ap.add_argument("--demo", help="a folder of `vsdm demo --keep` (made when missing, and kept)")
     a = ap.parse_args(argv[1:])
-    demo = a.demo or tempfile.mkdtemp(prefix="vsdm-pictures-")
+    os.makedirs(a.out, exist_ok=True)
+    if a.demo:
+        return draw(a.vsdm, a.demo, a.out)
+    with tempfile.TemporaryDirectory(prefix="vsdm-pictures-") as demo:
+        return draw(a.vsdm, demo, a.out)
+
+
+def draw(binary, demo, out):
+    """The demo in `demo` (made there when missing), the pictures in `out`."""
     if not os.path.exists(os.path.join(demo, "report.json")):
-        r = subprocess.run([a.vsdm, "demo", "--keep", demo], capture_output=True, text=True)
+        r = subprocess.run([binary, "demo", "--keep", demo], capture_output=True, text=True)
         if r.returncode != 0:
             sys.stderr.write(r.stdout + r.stderr + "make_pictures: the demo did not certify: nothing drawn\n")
             return 1
@@ -165,7 +173,7 @@ def main(argv):
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8.5, frameon=False)
     fig.suptitle("Cross-sections by label: every tet the plane cuts (%s)" % caption, fontsize=10)
     fig.tight_layout(rect=(0, 0.06, 1, 0.97))
-    save(fig, os.path.join(a.out, "sections_labels.png"))
+    save(fig, os.path.join(out, "sections_labels.png"))
 
     # 2. By quality: mean ratio of the model and of the map, e_angle of the map.
     q_model, q_map = mean_ratio(model, tets), mean_ratio(mapped, tets)
@@ -185,7 +193,7 @@ def main(argv):
                        label="e_angle [rad]; blue line: r_angle's threshold %.3f" % threshold)
     bar.ax.axhline(threshold, color="#1f77b4", lw=2)
     fig.suptitle("The same sections by tet quality (%s)" % caption, fontsize=10)
-    save(fig, os.path.join(a.out, "sections_quality.png"))
+    save(fig, os.path.join(out, "sections_quality.png"))
 
     # 3. Histograms of the per-tet distortions after v8 and of the mean ratio.
     t1 = report["table1"]["after_v8"]
@@ -214,10 +222,7 @@ def main(argv):
     axes[2].legend(fontsize=8.5)
     fig.suptitle("Per-tet distortion of the map and tet quality (%s)" % caption, fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.94))
-    save(fig, os.path.join(a.out, "distortion_histograms.png"))
-    if not a.demo:
-        import shutil
-        shutil.rmtree(demo)
+    save(fig, os.path.join(out, "distortion_histograms.png"))
     return 0
 
 
