@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/map_job.h"
 #include "cli/map_output.h"
 #include "cli/model_output.h"
 #include "cli/options.h"
@@ -92,25 +93,10 @@ int run_map(const Args& args) {
       if (outputs[a] == outputs[b]) throw UsageError{"two outputs are the same file: " + outputs[a]};
   }
 
-  VsdmOptions opt;
-  opt.seed = static_cast<std::uint64_t>(o.int_value("seed", 1, 0, INT64_MAX));
-  opt.threads = static_cast<unsigned>(o.int_value("threads", 0, 0, 256));
-  opt.mu_v = o.double_value("mu-v", 0.5, 0.0, 1.0);
-  opt.fill = o.double_value("fill", opt.fill, 0.05, 1.0);
-  opt.preserving_sweeps = static_cast<std::size_t>(o.int_value("sweeps", static_cast<std::int64_t>(opt.preserving_sweeps), 0, 100000));
-  opt.inner_margin = o.double_value("inner-margin", opt.inner_margin, 0.0, 0.5);
-  opt.inner_attempts = static_cast<std::size_t>(
-      o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
-  opt.quality_passes = static_cast<std::size_t>(
-      o.int_value("quality-passes", static_cast<std::int64_t>(opt.quality_passes), 0, 100000));
-  opt.quality_goal = o.double_value("quality-goal", opt.quality_goal, 1.0, 1000.0);
-  if (const auto search = o.value("search")) {
-    if (*search == "gradient") opt.preserving_search = PreservingSearch::Gradient;
-    else if (*search == "pattern") opt.preserving_search = PreservingSearch::Pattern;
-    else throw UsageError{"--search expects gradient or pattern, found " + *search};
-  }
-  const auto max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
-  const bool quiet = o.flag("quiet");
+  const MapSettings settings = map_settings(o);
+  VsdmOptions opt = settings.pipeline;
+  const std::size_t max_ids = settings.max_ids;
+  const bool quiet = settings.quiet;
   StageProgress progress(quiet);
   opt.progress = [&](const std::string& s, double f, const std::string& t) { progress(s, f, t); };
   const auto t0 = std::chrono::steady_clock::now();
@@ -166,29 +152,11 @@ int run_map(const Args& args) {
     return kInternal;
   }
   run.write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count();
-  run.same_connectivity = written.tets == model.tets && written.labels == model.labels &&
-                          written.points.size() == model.points.size();
-  const auto t_cert = std::chrono::steady_clock::now();
-  const MeshTopology topo = MeshTopology::build(written);
-  const std::unique_ptr<TargetSurface> outer = make_outer_target(spec);
-  std::vector<EllipsoidTarget> inner_targets;
-  for (const EllipsoidPose& p : result.inner_targets) inner_targets.push_back(make_ellipsoid_target(p));
-  std::vector<InnerStructure> structures;
-  for (std::size_t k = 0; k < inner_targets.size(); ++k)
-    structures.push_back({spec.inner[k].labels, label_set_surface(written, topo, spec.inner[k].labels), &inner_targets[k]});
-  run.certificate = certify_volume_map(written, topo, *outer, structures);
-  run.certify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
-  run.certified = run.certificate.certified() && run.same_connectivity;
+  certify_map(model, written, result, run);
   if (run.certificate.certified() && !result.all_positive) {
     std::fprintf(stderr, "vsdm map: internal inconsistency: the pipeline reports non-positive tets, the file none\n");
     return kInternal;
   }
-
-  // Quality of the file read back against the model (docs/quality.md).
-  std::vector<SurfaceInput> surfaces{{"OMS", topo.boundary_triangles()}};
-  for (std::size_t k = 0; k < structures.size(); ++k)
-    surfaces.push_back({"IMS " + std::to_string(k + 1), structures[k].triangles});
-  if (run.same_connectivity) run.quality = map_quality(model, written, surfaces, QualityFloors{}, 10);
 
   if (vtu_path) {
     run.vtu_path = *vtu_path;

@@ -24,6 +24,9 @@ struct MapRun {
   VsdmOptions options;
   std::size_t max_ids = 20;
   VolumeMapCertificate certificate;  ///< of the file read back
+  /// What was certified, for the reports: vsdm map certifies the file read
+  /// back, the Python module the arrays it returns.
+  std::string certified_what = "the file read back";
   bool same_connectivity = false;    ///< the file has the model's tets, labels and vertex count
   MapQuality quality;                ///< of the file read back, against the model (docs/quality.md)
   std::string vtu_path;              ///< --vtu, when written (Float64 points)
