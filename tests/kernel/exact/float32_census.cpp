@@ -66,7 +66,7 @@ TEST_CASE("float32_census is the exact census of the rounded mesh", "[float32]")
   CHECK(vsdm::exact_census(m).all_positive());
 }
 
-TEST_CASE("float32_census: a clean cube certifies; out-of-range coordinates do not", "[float32]") {
+TEST_CASE("float32_census: a clean cube certifies and out-of-range coordinates do not", "[float32]") {
   vsdm::CubeMeshOptions o;
   o.n = 4;
   TetMesh m = vsdm::make_cube_mesh(o);

@@ -10,7 +10,7 @@
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/topology.h"
 
-TEST_CASE("a similarity meets every floor; a crushed tet does not", "[map_quality]") {
+TEST_CASE("a similarity meets every floor and a crushed tet does not", "[map_quality]") {
   vsdm::CubeMeshOptions o;
   o.n = 3;
   const vsdm::TetMesh model = vsdm::make_cube_mesh(o);
