@@ -140,8 +140,8 @@ std::vector<CommandSpec> make_specs() {
         {"seed", "S", "every random choice (default 1)"},
         {"threads", "N", "threads of the census, the validation, m4, v2/v6, the v4/v8 colour classes and the v5 "
                          "mSDMs; 0: every core (default 0); results do not depend on it"},
-        {"search", "gradient|pattern", "v4/v8 trial directions: the local energy's gradient and the paper's seven "
-                                       "pattern directions (gradient, the default), or the pattern alone"},
+        {"search", "pattern|gradient", "v4/v8 trial directions: the paper's seven pattern directions (default), or "
+                                       "the local energy's descent directions (faster per visit, lower r_angle)"},
         {"mu-v", "X", "Eq. (7): 0 preserves angles only, 1 volumes only (default 0.5)"},
         {"fill", "F", "after alignment the model fills this share of the outer target (default 0.95)"},
         {"sweeps", "N", "sweeps of the v4 and v8 preserving maps (default 12)"},

@@ -96,7 +96,7 @@ struct VsdmOptions {
   /// them and the outer one.
   double inner_margin = 0.05;
   std::size_t preserving_sweeps = 12;  ///< v4 and v8 (most of the gain comes in the first ten)
-  PreservingSearch preserving_search = PreservingSearch::Gradient;  ///< v4 and v8
+  PreservingSearch preserving_search = PreservingSearch::Pattern;  ///< v4 and v8 (the paper's; Gradient lowers r_angle on the phantom)
   /// Threads (0: every core this process may use): the colour classes of
   /// v4/v8, the census and the Table 1 figures, and the v5 mSDMs of separate
   /// IMSs run on this many. Results do not depend on it.

@@ -31,13 +31,15 @@
 //   Eq. (10) comes with CGAL's semi-static error bound
 //   (kernel/exact/orientation_filter.h), and only the tets the bound cannot
 //   decide go to the exact predicate.
-// - Search: by default the steepest-descent directions of the local energy,
+// - Search: the paper's pattern of seven trials by default (below), or the
+//   steepest-descent directions of the local energy,
 //   of its angle terms and of its volume terms, at the vertex's step h, the
 //   best taken; when none lowers the energy, the first at h/2, then the
 //   direction to the centroid of the polyhedron at h: three to five trials
-//   a visit, each direction worth more than an axis. The other option is
-//   the pattern of seven trials, the six axis directions and the centroid
-//   direction at h, the best taken. Either way the step grows by half after
+//   a visit, each direction worth more than an axis. The pattern is the six
+//   axis directions and the centroid direction at h, the best taken; it is
+//   the default because the gradient search, faster per visit, ends with a
+//   lower r_angle on the default phantom (76.2 % against 80.2 % after v8). Either way the step grows by half after
 //   a move and halves after a visit without one.
 
 #include <cstdint>
@@ -51,8 +53,8 @@ namespace vsdm {
 
 /// How a vertex looks for a better position.
 enum class PreservingSearch {
-  Gradient,  ///< the descent directions of the energy and of its two terms; then h/2; then the centroid (default)
-  Pattern,   ///< the best of seven trials: +-x, +-y, +-z and towards the centroid of the polyhedron
+  Gradient,  ///< the descent directions of the energy and of its two terms; then h/2; then the centroid
+  Pattern,   ///< the best of seven trials: +-x, +-y, +-z and towards the centroid of the polyhedron (default)
 };
 
 struct PreservingOptions {
@@ -67,7 +69,7 @@ struct PreservingOptions {
   /// A vertex stops moving when its step falls below this fraction of the
   /// mean edge length around it (measured at its first visit).
   double min_step = 1e-3;
-  PreservingSearch search = PreservingSearch::Gradient;
+  PreservingSearch search = PreservingSearch::Pattern;
   /// Threads that move the vertices of a colour (0: every core). The result
   /// does not depend on it.
   unsigned threads = 1;
