@@ -43,6 +43,10 @@
 
 namespace {
 
+// The smallest |volume| is a figure in doubles: a coordinate near the
+// overflow range makes it NaN in both censuses, and NaN equals nothing.
+bool same_figure(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
 using vsdm::Point3;
 using vsdm::Sign;
 using vsdm::fuzz::Bytes;
@@ -176,7 +180,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const vsdm::Census pc = vsdm::exact_census(mesh, pool);
     if (pc.positive != census.positive || pc.zero != census.zero || pc.negative != census.negative ||
         pc.zero_ids != census.zero_ids || pc.negative_ids != census.negative_ids ||
-        pc.min_abs_volume_tet != census.min_abs_volume_tet || !(pc.min_abs_volume == census.min_abs_volume))
+        pc.min_abs_volume_tet != census.min_abs_volume_tet || !same_figure(pc.min_abs_volume, census.min_abs_volume))
       fail("exact_census(mesh, pool) on " + std::to_string(threads) + " threads differs from exact_census(mesh)");
   }
 
