@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/model_output.h"
 #include "cli/options.h"
+#include "cli/prepare_job.h"
 #include "cli/report.h"
 #include "io/common/file_util.h"
 #include "io/common/parse_error.h"
@@ -136,29 +137,38 @@ std::string repairs_report(const StructureRepairResult& r, const std::vector<std
 
 }  // namespace
 
-int run_prepare(const Args& args) {
-  const Options o(args, command_spec("prepare"));
+PrepareJob prepare_job(const Options& o) {
   if (o.positional().size() != 2) throw UsageError{"prepare takes an input and an output mesh file"};
-  const std::string& in = o.positional()[0];
-  const std::string& out = o.positional()[1];
-  PrepareOptions po;
+  PrepareJob job;
+  job.in = o.positional()[0];
+  job.out = o.positional()[1];
+  PrepareOptions& po = job.options;
   std::set<std::int32_t> seen;
   for (const std::string& s : o.values("inner")) {
     po.structures.push_back(parse_label_list("inner", s));
     for (const std::int32_t l : po.structures.back())
       if (!seen.insert(l).second) throw UsageError{"label " + std::to_string(l) + " is given to --inner twice"};
   }
-  const std::string chords = o.value("chords").value_or("both");
-  if (chords == "none") po.chords.reset();
-  else po.chords = parse_chord_sides(chords);
+  job.chords = o.value("chords").value_or("both");
+  if (job.chords == "none") po.chords.reset();
+  else po.chords = parse_chord_sides(job.chords);
   po.repair.max_share = o.double_value("max-relabel-share", po.repair.max_share, 0.0, 1.0);
-  const bool quiet = o.flag("quiet");
-  const std::size_t max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
-  const auto report = o.value("report");
-  check_mesh_paths(in, out, report);
+  job.quiet = o.flag("quiet");
+  job.max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
+  job.report = o.value("report");
+  check_mesh_paths(job.in, job.out, job.report);
+  return job;
+}
 
-  const Progress progress("prepare", quiet);
+PrepareOutcome run_prepare_job(const PrepareJob& job) {
+  const std::string& in = job.in;
+  const std::string& out = job.out;
+  const std::string& chords = job.chords;
+  const std::size_t max_ids = job.max_ids;
+  PrepareOptions po = job.options;
+  const Progress progress("prepare", job.quiet);
   po.progress = [&](const std::string& s) { progress(s); };
+  PrepareOutcome outcome;
   JsonWriter j;
   j.begin_object();
   j.key("tool").value("vsdm");
@@ -184,7 +194,11 @@ int run_prepare(const Args& args) {
     j.key("verdict").value(r.verdict);
     j.key("exit_code").value(r.exit_code);
     j.end_object();
-    return emit_model_report("prepare", text, r, quiet, report, j.str());
+    outcome.exit_code = r.exit_code;
+    outcome.verdict = r.verdict;
+    outcome.text = text;
+    outcome.json = j.str();
+    return outcome;
   };
   const auto refuse = [&](int code, const std::string& verdict, const char* why) {
     ModelOutcome r;
@@ -200,6 +214,8 @@ int run_prepare(const Args& args) {
   try {
     mesh = read_mesh_with_digest(in, digest);
   } catch (const ParseError& e) {
+    outcome.read_error = e.what();
+    outcome.read_error_line = e.line();
     return refuse(kUnreadable, e.what(), "unreadable");
   }
   j.key("input").begin_object().key("path").value(in).key("sha256").value(digest);
@@ -237,6 +253,15 @@ int run_prepare(const Args& args) {
   if (r.chords_ran) text += chord_report(r.chords, po.structures, co, 1000 * r.chords_seconds, j);
   else j.key("chords").null();
   return finish(finish_model(mesh, out, po.structures, max_ids, j, progress));
+}
+
+int run_prepare(const Args& args) {
+  const PrepareJob job = prepare_job(Options(args, command_spec("prepare")));
+  const PrepareOutcome r = run_prepare_job(job);
+  ModelOutcome m;
+  m.exit_code = r.exit_code;
+  m.verdict = r.verdict;
+  return emit_model_report("prepare", r.text, m, job.quiet, job.report, r.json);
 }
 
 }  // namespace vsdm::cli
