@@ -1,8 +1,9 @@
 // The Python module vsdm (docs/python.md): the tool's readers, exact
-// census, check and vSDM map on numpy arrays. It only converts: the work
+// census, check, prepare and vSDM map on numpy arrays. It only converts: the work
 // and the reports are the libraries' and the tool's (cli/), so a Python
 // user gets what `vsdm check` and `vsdm map` say, word for word. The GIL is
-// released while the libraries work (reading, writing, census, check, map).
+// released while the libraries work (reading, writing, census, check, prepare,
+// map).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -21,7 +22,9 @@
 #include "cli/map_output.h"
 #include "cli/model_output.h"
 #include "cli/options.h"
+#include "cli/prepare_job.h"
 #include "cli/target_input.h"
+#include "io/common/file_util.h"
 #include "io/common/parse_error.h"
 #include "io/mesh/mesh_io.h"
 #include "kernel/exact/census.h"
@@ -196,6 +199,57 @@ std::string number_text(py::handle v, const std::string& key) {
   throw InputFailure(key + ": expected a number, found " + std::string(py::repr(v)));
 }
 
+// A path argument: a str or an os.PathLike.
+std::string path_text(py::handle p, const char* what) {
+  if (py::isinstance<py::str>(p) || py::hasattr(p, "__fspath__"))
+    return py::str(py::module_::import("os").attr("fspath")(p));
+  throw InputFailure(std::string(what) + ": expected a path (str or os.PathLike), found " + std::string(py::repr(p)));
+}
+
+// vsdm prepare IN OUT with the keyword arguments as its options (cli/prepare_job.h):
+// inner=[12, [4, 43]] is --inner 12 --inner 4,43, max_relabel_share=0.02 is
+// --max-relabel-share 0.02; the tool's option reader checks them, with its
+// messages.
+py::dict prepare_py(py::handle input, py::handle output, py::handle inner, py::handle max_relabel_share,
+                    py::handle chords, py::handle max_ids, bool quiet, py::handle report) {
+  cli::Args args{path_text(input, "input"), path_text(output, "output")};
+  for (const std::vector<std::int32_t>& s : label_sets(inner)) {
+    std::string labels;
+    for (const std::int32_t l : s) labels += (labels.empty() ? "" : ",") + std::to_string(l);
+    args.insert(args.end(), {"--inner", labels});
+  }
+  if (!max_relabel_share.is_none())
+    args.insert(args.end(), {"--max-relabel-share", number_text(max_relabel_share, "max_relabel_share")});
+  if (!chords.is_none()) {
+    if (!py::isinstance<py::str>(chords)) throw InputFailure("chords: expected 'both', 'outer' or 'none'");
+    args.insert(args.end(), {"--chords", std::string(py::str(chords))});
+  }
+  if (!max_ids.is_none()) {
+    if (!is_integer(max_ids)) throw InputFailure("max_ids: expected a count, found " + std::string(py::repr(max_ids)));
+    args.insert(args.end(), {"--max-ids", std::string(py::str(max_ids))});
+  }
+  if (quiet) args.push_back("--quiet");
+  if (!report.is_none()) args.insert(args.end(), {"--report", path_text(report, "report")});
+  const cli::PrepareJob job = cli::prepare_job(cli::Options(args, cli::command_spec("prepare")));  // UsageError: InputError
+  cli::PrepareOutcome out;
+  {
+    py::gil_scoped_release unlocked;
+    out = cli::run_prepare_job(job);
+    if (job.report && out.exit_code != cli::kUnreadable) {
+      try {
+        write_file_atomic(*job.report, out.json + "\n");
+      } catch (const std::exception& e) {
+        throw FileFailure(e.what(), *job.report, 0);
+      }
+    }
+  }
+  if (out.exit_code == cli::kUnreadable) throw FileFailure(out.read_error, job.in, out.read_error_line);
+  if (out.exit_code == cli::kOutputError) throw FileFailure(out.verdict, job.out, 0);
+  py::dict d = json_dict(out.json);
+  d["text"] = out.text;
+  return d;
+}
+
 // The keyword arguments of map() as the options of `vsdm map`
 // (cli/map_job.h): seed=3 is --seed 3, mu_v=0.4 is --mu-v 0.4, quiet=True
 // is --quiet. The tool checks them, with its messages.
@@ -344,6 +398,25 @@ terminal report): validation, topology, the exact census, 'certified',
 3 invalid mesh). inner: the structures, e.g. [12, 51] or [[4, 43]]. A file
 that cannot be read raises FileError with the tool's message (the tool's
 exit status 4).)");
+
+  m.def("prepare", &prepare_py, py::arg("input"), py::arg("output"), py::kw_only(), py::arg("inner") = py::none(),
+        py::arg("max_relabel_share") = py::none(), py::arg("chords") = py::none(), py::arg("max_ids") = py::none(),
+        py::arg("quiet") = false, py::arg("report") = py::none(),
+        R"(prepare(input, output, *, inner=None, max_relabel_share=None, chords=None, max_ids=None, quiet=False,
+        report=None) -> dict
+
+What `vsdm prepare INPUT OUTPUT` does (docs/prepare.md): a labelled tet mesh
+made elsewhere made mappable by vsdm map, changing as little as it can: the
+vertex order, each inner structure's surface repaired by relabelling within
+the budget max_relabel_share (default 0.01), the chords split (chords:
+'both', the default, 'outer' or 'none'); OUTPUT written, read back and
+certified, only when mappable. inner: the structures, e.g. [12, 51] or
+[[4, 43]]. Returns its JSON report as a dict (with 'text' the terminal
+report): 'verdict', 'exit_code' (0 written and mappable, 3 refused: nothing
+written), every relabelled tet, the chords, the census of the file written.
+A refusal is a report, not an exception. FileError when INPUT cannot be read
+or OUTPUT (or report, the JSON file) cannot be written; InputError for a bad
+option, with the tool's message. The GIL is released while it runs.)");
 
   m.def("map", &map_py, py::arg("points"), py::arg("tets"), py::arg("labels"), py::arg("target"),
         R"(map(points, tets, labels, target, **options) -> (points, report)
