@@ -18,6 +18,7 @@ vsdm: ""
 target: ""
 # Extra options, passed as they are.
 mesh_image_options: ""
+prepare_options: ""   # e.g. --max-relabel-share 0.02
 map_options: ""
 # Threads of vsdm map (its --threads).
 map_threads: 1

@@ -83,7 +83,8 @@ def check_cohort(out, good=("sub-01", "sub-02"), bad="sub-03"):
     # its later steps were skipped with that reason, and nothing was mapped
     skipped = json.loads((out / bad / "status" / "map.json").read_text())
     assert skipped["skipped"] and "whole-number labels" in skipped["reason"]
-    assert not (out / bad / "model.mesh").exists() and not (out / bad / "mapped.mesh").exists()
+    assert not (out / bad / "model.mesh").exists() and not (out / bad / "ready.mesh").exists()
+    assert not (out / bad / "mapped.mesh").exists() and not (out / bad / "mapped.vtu").exists()
     return rows
 
 
@@ -98,7 +99,17 @@ def local_run(tmp_path_factory):
 
 def test_the_docs_example_maps_the_good_subjects_and_gives_the_bad_ones_reason(local_run):
     root, stdout = local_run
-    rows = check_cohort(root / "cohort" / "out")
+    out = root / "cohort" / "out"
+    rows = check_cohort(out)
+    # sub-02 is a NIfTI-1 image placed by its sform: meshed in world mm
+    image = json.loads((out / "sub-02" / "mesh-image.json").read_text())["input"]
+    assert image["format"] == "NIfTI-1" and image["affine_source"].startswith("sform")
+    assert image["affine"][0] == [2.5, 0, 0, -44.5] and image["affine"][2] == [0, 0, 2.5, 7.25]
+    # the prepare step is vsdm prepare, its report beside the model
+    for s in ("sub-01", "sub-02"):
+        prepared = json.loads((out / s / "prepare.json").read_text())
+        assert prepared["command"] == "prepare" and prepared["exit_code"] == 0
+        assert prepared["input"]["sha256"] == json.loads((out / s / "mesh-image.json").read_text())["output"]["sha256"]
     # the example's last command prints the summary
     assert "sub-03" in stdout and "whole-number labels" in stdout
     assert rows["sub-01"]["certified"] == "yes"
