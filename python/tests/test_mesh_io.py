@@ -70,6 +70,48 @@ def test_meshio_writes_vsdm_reads_bit_for_bit(tmp_path, ext, fmt, kw, label_key)
     assert np.array_equal(t, tets) and np.array_equal(l, labels)
 
 
+@pytest.mark.parametrize("fmt,kw", [
+    ("vtu", {"binary": False}),
+    ("vtu", {"binary": True, "compression": None}),
+    ("vtu", {"binary": True, "compression": None, "header_type": "UInt64"}),
+    ("vtu", {"binary": True, "compression": "zlib"}),
+    ("vtu", {"binary": True, "compression": "zlib", "header_type": "UInt64"}),
+    ("gmsh22", {"binary": True}),
+    ("gmsh", {"binary": False}),
+    ("gmsh", {"binary": True}),
+])
+def test_meshio_vtu_and_gmsh_files_read_bit_for_bit(tmp_path, fmt, kw):
+    """meshio's VTU writer (ASCII, base64, zlib; UInt32 and UInt64 headers)
+    and its Gmsh writers (2.2 binary, 4.1 ASCII and binary): the tets and
+    labels, and every bit of the coordinates where the file holds binary64,
+    as given and as meshio reads them back. The tets go in one cell block
+    per label. meshio's Gmsh 4.1 writer takes one block only (more need
+    gmsh:dim_tags, and then it writes entities that its $Entities lacks,
+    which meshio's reader cannot read either) and drops the labels: every
+    tet in entity 1, which is what vsdm and meshio read."""
+    points, tets, labels = awkward_mesh()
+    if fmt == "gmsh":
+        tets, labels = tets[np.argsort(labels, kind="stable")], np.ones(len(labels), np.int32)
+    blocks = [("tetra", tets[labels == k]) for k in np.unique(labels)]
+    per_block = [np.full(len(b), k, np.int32) for k, (_, b) in zip(np.unique(labels), blocks)]
+    if fmt == "vtu":
+        cell_data = {"label": per_block, "quality": [np.linspace(0, 1, len(b)) for _, b in blocks]}
+    else:
+        cell_data = {"gmsh:physical": per_block, "gmsh:geometrical": per_block}
+    path = str(tmp_path / ("m.vtu" if fmt == "vtu" else "m.msh"))
+    meshio.write(path, meshio.Mesh(points, blocks, cell_data=cell_data), file_format=fmt, **kw)
+    p, t, l = vsdm.read_mesh(path)
+    assert np.array_equal(t, np.concatenate([b for _, b in blocks]))
+    assert np.array_equal(l, np.sort(labels))
+    m = meshio.read(path)
+    assert p.tobytes() == m.points.tobytes()  # what meshio reads, bit for bit
+    if kw.get("binary"):
+        assert p.tobytes() == points.tobytes()  # binary64 in the file: every bit
+    else:
+        # meshio writes ASCII VTU with 12 significant digits, Gmsh with 17
+        assert np.allclose(p, points, rtol=1e-11, atol=0) and (fmt == "vtu" or p.tobytes() == points.tobytes())
+
+
 @pytest.mark.parametrize("ext", [".mesh", ".msh", ".vtk", ".vtu"])
 def test_vsdm_writes_meshio_reads_bit_for_bit(tmp_path, ext):
     points, tets, labels = awkward_mesh()
