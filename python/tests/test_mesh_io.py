@@ -1,15 +1,18 @@
 """vsdm.read_mesh and vsdm.write_mesh against meshio (Debian python3-meshio),
 the format hub of Python mesh users: files meshio writes read bit for bit,
 and meshio reads what vsdm writes bit for bit."""
+import base64
 import itertools
 import os
+import struct
+import zlib
 
 import meshio
 import numpy as np
 import pytest
 
 import vsdm
-from conftest import run_tool
+from conftest import ROOT, run_tool
 
 
 def awkward_mesh(seed=7):
@@ -183,3 +186,54 @@ def test_arrays_of_the_wrong_shape_or_type_raise_input_error(tmp_path, points, t
         vsdm.write_mesh(str(tmp_path / "x.mesh"), points, tets, labels)
     assert isinstance(e.value, ValueError)
     assert not (tmp_path / "x.mesh").exists()
+
+
+def refused_with_no_output(tmp_path, bad, message):
+    """`vsdm convert BAD out.mesh` and `vsdm prepare BAD out.mesh` exit 4
+    with the message and write nothing; vsdm.read_mesh raises FileError with
+    the same message."""
+    with pytest.raises(vsdm.FileError) as e:
+        vsdm.read_mesh(str(bad))
+    assert message in str(e.value) and e.value.path == str(bad)
+    for command in ("convert", "prepare"):
+        out = tmp_path / (command + ".mesh")
+        r = run_tool(command, bad, out, check=False)
+        assert r.returncode == 4 and message in r.stdout + r.stderr, r.stdout + r.stderr
+        assert not out.exists()
+    with pytest.raises(vsdm.FileError):
+        vsdm.prepare(bad, tmp_path / "py.mesh", quiet=True)
+    assert not (tmp_path / "py.mesh").exists()
+
+
+def test_a_vtu_with_a_wrong_offset_is_refused_and_nothing_is_written(tmp_path):
+    """VTK's own appended raw file (tests/io/mesh/fixtures/, written by
+    vtkXMLUnstructuredGridWriter) with the points' offset moved by 8 bytes."""
+    good = open(os.path.join(ROOT, "tests", "io", "mesh", "fixtures", "vtk_appended_raw.vtu"), "rb").read()
+    at = good.index(b'offset="', good.index(b'Name="Points"')) + 8
+    end = good.index(b'"', at)
+    offset = int(good[at:end])
+    bad = tmp_path / "bad.vtu"
+    bad.write_bytes(good[:at] + str(offset + 8).encode() + good[end:])
+    refused_with_no_output(tmp_path, bad, "DataArray 'Points' (offset %d): its header announces" % (offset + 8))
+
+
+def test_a_compressed_block_that_does_not_inflate_is_refused_and_nothing_is_written(tmp_path):
+    """meshio's zlib VTU with one byte of the points' compressed block changed."""
+    points, tets, labels = awkward_mesh()
+    path = tmp_path / "good.vtu"
+    meshio.write(str(path), meshio.Mesh(points, [("tetra", tets)], cell_data={"label": [labels]}),
+                 file_format="vtu", binary=True, compression="zlib")
+    text = path.read_text()
+    at = text.index(">", text.index('Name="Points"')) + 1
+    end = text.index("<", at)
+    data = text[at:end].strip()
+    # UInt32 header of one block (4 numbers, 16 bytes: 24 base64 characters), then the block
+    header, block = base64.b64decode(data[:24]), bytearray(base64.b64decode(data[24:]))
+    assert struct.unpack("<4I", header)[0] == 1 and zlib.decompress(bytes(block)) == points.tobytes()
+    block[len(block) // 2] ^= 0x55
+    with pytest.raises(zlib.error):
+        zlib.decompress(bytes(block))  # zlib itself refuses it
+    bad = tmp_path / "bad.vtu"
+    bad.write_text(text[:at] + data[:24] + base64.b64encode(bytes(block)).decode() + text[end:])
+    os.remove(path)
+    refused_with_no_output(tmp_path, bad, "compressed block 1 of 1")
