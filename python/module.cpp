@@ -1,9 +1,9 @@
 // The Python module vsdm (docs/python.md): the tool's readers, exact
-// census, check, prepare and vSDM map on numpy arrays. It only converts: the work
-// and the reports are the libraries' and the tool's (cli/), so a Python
-// user gets what `vsdm check` and `vsdm map` say, word for word. The GIL is
-// released while the libraries work (reading, writing, census, check, prepare,
-// map).
+// census, check, prepare and vSDM map on numpy arrays. It only converts:
+// the work and the reports are the libraries' and the tool's (cli/), so a
+// Python user gets what `vsdm check`, `vsdm prepare` and `vsdm map` say,
+// word for word. The GIL is released while the libraries work (reading,
+// writing, census, check, prepare, map).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
