@@ -235,7 +235,7 @@ py::dict prepare_py(py::handle input, py::handle output, py::handle inner, py::h
   {
     py::gil_scoped_release unlocked;
     out = cli::run_prepare_job(job);
-    if (job.report && out.exit_code != cli::kUnreadable) {
+    if (job.report) {  // as the tool: also when refused or unreadable
       try {
         write_file_atomic(*job.report, out.json + "\n");
       } catch (const std::exception& e) {

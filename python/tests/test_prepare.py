@@ -5,6 +5,7 @@ plain Python topology, on a mesh with known defects, and the tool's own
 import itertools
 import json
 import os
+import re
 import threading
 import time
 from collections import Counter
@@ -175,10 +176,10 @@ def test_prepare_is_the_tools_job(prepared, tmp_path):
     py = {k: v for k, v in r.items()}
     py["output"] = dict(py["output"], path=str(tmp_path / "cli.mesh"))
     assert timeless(py) == timeless(c)
-    # the terminal report says the same, but for the times and the output's name
-    strip = lambda text, out: [ln.replace(out, "OUT") for ln in text.splitlines()
-                               if not ln.lstrip().startswith(("time ", "repairs ", "chords     ") + ("vsdm prepare",))]
+    # the terminal report says the same, but for the times, the memory and the output's name
+    strip = lambda text, out: [re.sub(r"[\d.]+ (s|MB)\b", "X", ln.replace(out, "OUT")) for ln in text.splitlines()]
     assert strip(r["text"], str(d / "py.mesh")) == strip(cli.stdout, str(tmp_path / "cli.mesh"))
+    assert len(r["text"].splitlines()) > 20
 
 
 def test_a_refusal_is_a_report_and_writes_nothing(prepared, tmp_path):
