@@ -38,9 +38,10 @@ struct PrepareOutcome {
   std::size_t read_error_line = 0;  ///< the line it names (0: the file as a whole)
 };
 
-/// Runs the job: progress lines on stderr unless job.quiet, OUT written
-/// only when mappable (docs/prepare.md). Prints nothing else and writes no
-/// report: the caller does (run_prepare prints as the tool does).
+/// Runs the job: progress lines on stderr unless job.quiet; OUT written
+/// (then read back and certified) only when no step refused
+/// (docs/prepare.md). Prints nothing else and writes no report: the caller
+/// does (run_prepare prints as the tool does).
 PrepareOutcome run_prepare_job(const PrepareJob& job);
 
 }  // namespace vsdm::cli
