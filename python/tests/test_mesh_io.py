@@ -1,15 +1,18 @@
 """vsdm.read_mesh and vsdm.write_mesh against meshio (Debian python3-meshio),
 the format hub of Python mesh users: files meshio writes read bit for bit,
 and meshio reads what vsdm writes bit for bit."""
+import base64
 import itertools
 import os
+import struct
+import zlib
 
 import meshio
 import numpy as np
 import pytest
 
 import vsdm
-from conftest import run_tool
+from conftest import ROOT, run_tool
 
 
 def awkward_mesh(seed=7):
@@ -68,6 +71,48 @@ def test_meshio_writes_vsdm_reads_bit_for_bit(tmp_path, ext, fmt, kw, label_key)
     assert l.dtype == np.int32 and l.shape == labels.shape
     assert p.tobytes() == points.tobytes()  # bit for bit
     assert np.array_equal(t, tets) and np.array_equal(l, labels)
+
+
+@pytest.mark.parametrize("fmt,kw", [
+    ("vtu", {"binary": False}),
+    ("vtu", {"binary": True, "compression": None}),
+    ("vtu", {"binary": True, "compression": None, "header_type": "UInt64"}),
+    ("vtu", {"binary": True, "compression": "zlib"}),
+    ("vtu", {"binary": True, "compression": "zlib", "header_type": "UInt64"}),
+    ("gmsh22", {"binary": True}),
+    ("gmsh", {"binary": False}),
+    ("gmsh", {"binary": True}),
+])
+def test_meshio_vtu_and_gmsh_files_read_bit_for_bit(tmp_path, fmt, kw):
+    """meshio's VTU writer (ASCII, base64, zlib; UInt32 and UInt64 headers)
+    and its Gmsh writers (2.2 binary, 4.1 ASCII and binary): the tets and
+    labels, and every bit of the coordinates where the file holds binary64,
+    as given and as meshio reads them back. The tets go in one cell block
+    per label. meshio's Gmsh 4.1 writer takes one block only (more need
+    gmsh:dim_tags, and then it writes entities that its $Entities lacks,
+    which meshio's reader cannot read either) and drops the labels: every
+    tet in entity 1, which is what vsdm and meshio read."""
+    points, tets, labels = awkward_mesh()
+    if fmt == "gmsh":
+        tets, labels = tets[np.argsort(labels, kind="stable")], np.ones(len(labels), np.int32)
+    blocks = [("tetra", tets[labels == k]) for k in np.unique(labels)]
+    per_block = [np.full(len(b), k, np.int32) for k, (_, b) in zip(np.unique(labels), blocks)]
+    if fmt == "vtu":
+        cell_data = {"label": per_block, "quality": [np.linspace(0, 1, len(b)) for _, b in blocks]}
+    else:
+        cell_data = {"gmsh:physical": per_block, "gmsh:geometrical": per_block}
+    path = str(tmp_path / ("m.vtu" if fmt == "vtu" else "m.msh"))
+    meshio.write(path, meshio.Mesh(points, blocks, cell_data=cell_data), file_format=fmt, **kw)
+    p, t, l = vsdm.read_mesh(path)
+    assert np.array_equal(t, np.concatenate([b for _, b in blocks]))
+    assert np.array_equal(l, np.sort(labels))
+    m = meshio.read(path)
+    assert p.tobytes() == m.points.tobytes()  # what meshio reads, bit for bit
+    if kw.get("binary"):
+        assert p.tobytes() == points.tobytes()  # binary64 in the file: every bit
+    else:
+        # meshio writes ASCII VTU with 12 significant digits, Gmsh with 17
+        assert np.allclose(p, points, rtol=1e-11, atol=0) and (fmt == "vtu" or p.tobytes() == points.tobytes())
 
 
 @pytest.mark.parametrize("ext", [".mesh", ".msh", ".vtk", ".vtu"])
@@ -141,3 +186,54 @@ def test_arrays_of_the_wrong_shape_or_type_raise_input_error(tmp_path, points, t
         vsdm.write_mesh(str(tmp_path / "x.mesh"), points, tets, labels)
     assert isinstance(e.value, ValueError)
     assert not (tmp_path / "x.mesh").exists()
+
+
+def refused_with_no_output(tmp_path, bad, message):
+    """`vsdm convert BAD out.mesh` and `vsdm prepare BAD out.mesh` exit 4
+    with the message and write nothing; vsdm.read_mesh raises FileError with
+    the same message."""
+    with pytest.raises(vsdm.FileError) as e:
+        vsdm.read_mesh(str(bad))
+    assert message in str(e.value) and e.value.path == str(bad)
+    for command in ("convert", "prepare"):
+        out = tmp_path / (command + ".mesh")
+        r = run_tool(command, bad, out, check=False)
+        assert r.returncode == 4 and message in r.stdout + r.stderr, r.stdout + r.stderr
+        assert not out.exists()
+    with pytest.raises(vsdm.FileError):
+        vsdm.prepare(bad, tmp_path / "py.mesh", quiet=True)
+    assert not (tmp_path / "py.mesh").exists()
+
+
+def test_a_vtu_with_a_wrong_offset_is_refused_and_nothing_is_written(tmp_path):
+    """VTK's own appended raw file (tests/io/mesh/fixtures/, written by
+    vtkXMLUnstructuredGridWriter) with the points' offset moved by 8 bytes."""
+    good = open(os.path.join(ROOT, "tests", "io", "mesh", "fixtures", "vtk_appended_raw.vtu"), "rb").read()
+    at = good.index(b'offset="', good.index(b'Name="Points"')) + 8
+    end = good.index(b'"', at)
+    offset = int(good[at:end])
+    bad = tmp_path / "bad.vtu"
+    bad.write_bytes(good[:at] + str(offset + 8).encode() + good[end:])
+    refused_with_no_output(tmp_path, bad, "DataArray 'Points' (offset %d): its header announces" % (offset + 8))
+
+
+def test_a_compressed_block_that_does_not_inflate_is_refused_and_nothing_is_written(tmp_path):
+    """meshio's zlib VTU with one byte of the points' compressed block changed."""
+    points, tets, labels = awkward_mesh()
+    path = tmp_path / "good.vtu"
+    meshio.write(str(path), meshio.Mesh(points, [("tetra", tets)], cell_data={"label": [labels]}),
+                 file_format="vtu", binary=True, compression="zlib")
+    text = path.read_text()
+    at = text.index(">", text.index('Name="Points"')) + 1
+    end = text.index("<", at)
+    data = text[at:end].strip()
+    # UInt32 header of one block (4 numbers, 16 bytes: 24 base64 characters), then the block
+    header, block = base64.b64decode(data[:24]), bytearray(base64.b64decode(data[24:]))
+    assert struct.unpack("<4I", header)[0] == 1 and zlib.decompress(bytes(block)) == points.tobytes()
+    block[len(block) // 2] ^= 0x55
+    with pytest.raises(zlib.error):
+        zlib.decompress(bytes(block))  # zlib itself refuses it
+    bad = tmp_path / "bad.vtu"
+    bad.write_text(text[:at] + data[:24] + base64.b64encode(bytes(block)).decode() + text[end:])
+    os.remove(path)
+    refused_with_no_output(tmp_path, bad, "compressed block 1 of 1")
