@@ -24,6 +24,7 @@
 #include "mapping/metrics/surface_distortion.h"
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/metrics/volume_distortion.h"
+#include "mapping/target/tangent_basis.h"
 
 namespace vsdm {
 namespace {
@@ -284,12 +285,7 @@ class Optimizer {
       for (double& c : sc) c /= static_cast<double>(n);
       for (const double f : {1.0, 0.5}) out.push_back(target.project(lerp(x, sc, f)));
     }
-    const Point3 nrm = target.normal(x);
-    const Point3 a = std::fabs(nrm[0]) < 0.9 ? Point3{1, 0, 0} : Point3{0, 1, 0};
-    Point3 t1{nrm[1] * a[2] - nrm[2] * a[1], nrm[2] * a[0] - nrm[0] * a[2], nrm[0] * a[1] - nrm[1] * a[0]};
-    const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
-    for (double& c : t1) c /= l1;
-    const Point3 t2{nrm[1] * t1[2] - nrm[2] * t1[1], nrm[2] * t1[0] - nrm[0] * t1[2], nrm[0] * t1[1] - nrm[1] * t1[0]};
+    const auto [t1, t2] = tangent_basis(target.normal(x));
     for (const double h : {0.2, 0.05, 0.01})
       for (int k = 0; k < 8; ++k) {
         const double c = std::cos(k * 0.7853981633974483) * h * edge, sn = std::sin(k * 0.7853981633974483) * h * edge;

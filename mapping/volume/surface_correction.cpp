@@ -11,6 +11,7 @@
 #include "kernel/exact/orientation.h"
 #include "mapping/target/ellipsoid_target.h"
 #include "mapping/target/sphere_target.h"
+#include "mapping/target/tangent_basis.h"
 
 namespace vsdm {
 namespace {
@@ -246,12 +247,7 @@ class SurfaceCorrector {
     if (n == 0) return false;
     edge /= static_cast<double>(n);
     const Point3 nrm = target.normal(p0);
-    // A tangent basis (t1, t2) at p0.
-    const Point3 a = std::fabs(nrm[0]) < 0.9 ? Point3{1, 0, 0} : Point3{0, 1, 0};
-    Point3 t1{nrm[1] * a[2] - nrm[2] * a[1], nrm[2] * a[0] - nrm[0] * a[2], nrm[0] * a[1] - nrm[1] * a[0]};
-    const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
-    for (double& x : t1) x /= l1;
-    const Point3 t2{nrm[1] * t1[2] - nrm[2] * t1[1], nrm[2] * t1[0] - nrm[0] * t1[2], nrm[0] * t1[1] - nrm[1] * t1[0]};
+    const auto [t1, t2] = tangent_basis(nrm);  // a tangent basis at p0
     Trial best, trial;
     bool found = false;
     for (const double h : {0.3, 0.1, 0.03, 0.01}) {
