@@ -6,6 +6,7 @@
 #include <gmpxx.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -63,13 +64,37 @@ void others(int i, int out[3]) {
     if (j != i) out[n++] = j;
 }
 
-// Upper bounds of D's perturbation terms G1, G2, G3 (header), in binary64.
-struct Terms {
-  double g1 = 0, g2 = 0, g3 = 0;
+// The arithmetic of the perturbation terms (header), two ways: upper bounds
+// in binary64 (every operation on non-negative values rounded up, minors
+// from their enclosures), and exact rationals.
+struct UpperBound {
+  using Num = double;
+  static double abs(double x) { return std::fabs(x); }
+  static double abs_diff(double a, double b) { return up(std::fabs(a - b)); }
+  // |(b_p - a_p)(c_q - a_q) - (c_p - a_p)(b_q - a_q)|.
+  static double abs_minor(double ap, double aq, double bp, double bq, double cp, double cq) {
+    return abs_up((point(bp) - point(ap)) * (point(cq) - point(aq)) - (point(cp) - point(ap)) * (point(bq) - point(aq)));
+  }
+  static double add(double a, double b) { return add_up(a, b); }
+  static double mul(double a, double b) { return mul_up(a, b); }
 };
 
-Terms terms_up(const Coords& c) {
-  Terms t;
+struct Rational {
+  using Num = mpq_class;
+  static mpq_class abs(const mpq_class& x) { return ::abs(x); }
+  static mpq_class abs_diff(const mpq_class& a, const mpq_class& b) { return ::abs(a - b); }
+  static mpq_class abs_minor(const mpq_class& ap, const mpq_class& aq, const mpq_class& bp, const mpq_class& bq,
+                             const mpq_class& cp, const mpq_class& cq) {
+    return ::abs((bp - ap) * (cq - aq) - (cp - ap) * (bq - aq));
+  }
+  static mpq_class add(const mpq_class& a, const mpq_class& b) { return a + b; }
+  static mpq_class mul(const mpq_class& a, const mpq_class& b) { return a * b; }
+};
+
+// G1, G2, G3 of the header for the coordinates c[i][k] (vertex i, axis k).
+template <class Ops>
+std::array<typename Ops::Num, 3> perturbation_terms(const typename Ops::Num (&c)[4][3]) {
+  typename Ops::Num g1 = 0, g2 = 0, g3 = 0;
   // G1: |c_ik| |minor of the other three rows over the other two axes and
   // the column of ones|.
   for (int i = 0; i < 4; ++i) {
@@ -77,10 +102,8 @@ Terms terms_up(const Coords& c) {
     others(i, r);
     for (int k = 0; k < 3; ++k) {
       const int p = (k + 1) % 3, q = (k + 2) % 3;
-      const Interval pk = point(c[r[1]][p]) - point(c[r[0]][p]), ql = point(c[r[2]][q]) - point(c[r[0]][q]);
-      const Interval pl = point(c[r[2]][p]) - point(c[r[0]][p]), qk = point(c[r[1]][q]) - point(c[r[0]][q]);
-      const double minor = abs_up(pk * ql - pl * qk);
-      t.g1 = add_up(t.g1, mul_up(std::fabs(c[i][k]), minor));
+      g1 = Ops::add(g1, Ops::mul(Ops::abs(c[i][k]), Ops::abs_minor(c[r[0]][p], c[r[0]][q], c[r[1]][p], c[r[1]][q],
+                                                                      c[r[2]][p], c[r[2]][q])));
     }
   }
   // G2: |c_ip| |c_jq| |c_kr - c_lr| for the axis pairs (p, q), r the third
@@ -94,8 +117,7 @@ Terms terms_up(const Coords& c) {
           int kl[2], n = 0;
           for (int m = 0; m < 4; ++m)
             if (m != i && m != j) kl[n++] = m;
-          const double diff = up(std::fabs(c[kl[0]][r] - c[kl[1]][r]));
-          t.g2 = add_up(t.g2, mul_up(mul_up(std::fabs(c[i][p]), std::fabs(c[j][q])), diff));
+          g2 = Ops::add(g2, Ops::mul(Ops::mul(Ops::abs(c[i][p]), Ops::abs(c[j][q])), Ops::abs_diff(c[kl[0]][r], c[kl[1]][r])));
         }
     }
   // G3: |x_i| |y_j| |z_k| over distinct i, j, k.
@@ -103,15 +125,16 @@ Terms terms_up(const Coords& c) {
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 4; ++k)
         if (i != j && j != k && i != k)
-          t.g3 = add_up(t.g3, mul_up(mul_up(std::fabs(c[i][0]), std::fabs(c[j][1])), std::fabs(c[k][2])));
-  return t;
+          g3 = Ops::add(g3, Ops::mul(Ops::mul(Ops::abs(c[i][0]), Ops::abs(c[j][1])), Ops::abs(c[k][2])));
+  return {g1, g2, g3};
 }
 
-// An enclosure of D = det(b-a, c-a, d-a).
-Interval det_enclosure(const Coords& c) {
-  Interval m[3][3];
+// D = det(b-a, c-a, d-a) over intervals or rationals.
+template <class N>
+N det_of(const N (&c)[4][3]) {
+  N m[3][3];
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) m[i][k] = point(c[i + 1][k]) - point(c[0][k]);
+    for (int k = 0; k < 3; ++k) m[i][k] = c[i + 1][k] - c[0][k];
   return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
          m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
 }
@@ -141,40 +164,9 @@ double exact_margin(const Coords& c) {
   mpq_class q[4][3];
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 3; ++k) q[i][k] = c[i][k];
-  mpq_class m[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) m[i][k] = q[i + 1][k] - q[0][k];
-  const mpq_class d = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                      m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                      m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  const mpq_class d = det_of(q);
   if (sgn(d) <= 0) return 0.0;
-  mpq_class g1 = 0, g2 = 0, g3 = 0;
-  for (int i = 0; i < 4; ++i) {
-    int r[3];
-    others(i, r);
-    for (int k = 0; k < 3; ++k) {
-      const int p = (k + 1) % 3, s = (k + 2) % 3;
-      const mpq_class minor = (q[r[1]][p] - q[r[0]][p]) * (q[r[2]][s] - q[r[0]][s]) -
-                              (q[r[2]][p] - q[r[0]][p]) * (q[r[1]][s] - q[r[0]][s]);
-      g1 += abs(q[i][k]) * abs(minor);
-    }
-  }
-  for (int p = 0; p < 3; ++p)
-    for (int s = p + 1; s < 3; ++s) {
-      const int r = 3 - p - s;
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-          if (i == j) continue;
-          int kl[2], n = 0;
-          for (int w = 0; w < 4; ++w)
-            if (w != i && w != j) kl[n++] = w;
-          g2 += abs(q[i][p]) * abs(q[j][s]) * abs(q[kl[0]][r] - q[kl[1]][r]);
-        }
-    }
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 4; ++k)
-        if (i != j && j != k && i != k) g3 += abs(q[i][0]) * abs(q[j][1]) * abs(q[k][2]);
+  const auto [g1, g2, g3] = perturbation_terms<Rational>(q);
   // g1 >= 3 d > 0 (Euler: sum_s c_s dD/dc_s = 3 D).
   const mpq_class ratio = d / g1;
   const mpq_class a2 = g2 * ratio / g1, a3 = g3 * ratio * ratio / g1;
@@ -213,20 +205,23 @@ double inversion_margin(const Point3& a, const Point3& b, const Point3& c, const
       for (int k = 0; k < 3; ++k) x[i][k] = (*p[i])[k];
     return exact_margin(x);
   }
-  const Interval det = det_enclosure(x);
+  Interval xi[4][3];
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 3; ++k) xi[i][k] = point(x[i][k]);
+  const Interval det = det_of(xi);
   if (!(det.lo > 0)) {
     if (det.hi < 0) return 0.0;  // certainly negative
     return exact_margin(x);
   }
-  const Terms t = terms_up(x);
-  if (!std::isfinite(t.g1) || !std::isfinite(t.g2) || !std::isfinite(t.g3) || !(t.g1 > 0)) return exact_margin(x);
+  const auto [g1, g2, g3] = perturbation_terms<UpperBound>(x);
+  if (!std::isfinite(g1) || !std::isfinite(g2) || !std::isfinite(g3) || !(g1 > 0)) return exact_margin(x);
   // Candidate from the enclosures, then the check: the upper bound of
   // e g1 + e^2 g2 + e^3 g3 (all non-negative, rounded up) below det.lo.
-  const double ratio = det.lo / t.g1;
-  double e = candidate(ratio, t.g2 * ratio / t.g1, t.g3 * ratio * ratio / t.g1);
+  const double ratio = det.lo / g1;
+  double e = candidate(ratio, g2 * ratio / g1, g3 * ratio * ratio / g1);
   for (int halvings = 0; halvings < 64 && e > 0; ++halvings, e *= 0.5) {
     const double e2 = mul_up(e, e), e3 = mul_up(e2, e);
-    const double lhs = add_up(add_up(mul_up(t.g1, e), mul_up(t.g2, e2)), mul_up(t.g3, e3));
+    const double lhs = add_up(add_up(mul_up(g1, e), mul_up(g2, e2)), mul_up(g3, e3));
     if (lhs < det.lo) return e;
   }
   return exact_margin(x);
