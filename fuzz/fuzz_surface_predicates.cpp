@@ -20,8 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/exact_oracle.h"
+#include "fuzz/adversarial_points.h"
 #include "kernel/exact/surface_predicates.h"
+#include "tests/support/exact_oracle.h"
 
 namespace {
 
@@ -34,30 +35,8 @@ using vsdm::Sign;
   __builtin_trap();
 }
 
-class Bytes {
- public:
-  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
-  std::uint64_t u64() {
-    std::uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(u8()) << (8 * i);
-    return v;
-  }
-
- private:
-  const std::uint8_t* p_;
-  std::size_t n_;
-  std::size_t pos_ = 0;
-};
-
-double finite_from_bits(std::uint64_t bits) {
-  double d;
-  std::memcpy(&d, &bits, sizeof d);
-  if (std::isfinite(d)) return d;
-  bits &= ~(std::uint64_t{1} << 62);
-  std::memcpy(&d, &bits, sizeof d);
-  return d;
-}
+using vsdm::fuzz::Bytes;
+using vsdm::fuzz::finite_from_bits;
 
 Sign oracle_orientation(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   return vsdm::test::rational_orientation(a, b, c, d);
@@ -76,7 +55,7 @@ RayCrossing oracle_crossing(const Point3& o, const Point3& r, const Point3& a, c
   return face == Sign::Positive ? RayCrossing::Front : RayCrossing::Back;
 }
 
-Point3 make_point(Bytes& in, const std::vector<Point3>& made) {
+Point3 surface_point(Bytes& in, const std::vector<Point3>& made) {
   const std::uint8_t mode = in.u8() % 6;
   switch (mode) {
     case 0: return {finite_from_bits(in.u64()), finite_from_bits(in.u64()), finite_from_bits(in.u64())};
@@ -116,7 +95,7 @@ Point3 make_point(Bytes& in, const std::vector<Point3>& made) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes in(data, size);
   std::vector<Point3> made;
-  for (int k = 0; k < 6; ++k) made.push_back(make_point(in, made));
+  for (int k = 0; k < 6; ++k) made.push_back(surface_point(in, made));
   const Point3 o = made[0], r = made[1];
   const std::vector<Point3> pts(made.begin() + 2, made.end());
   // The tetrahedron's surface (0,2,1) (0,1,3) (0,3,2) (1,2,3) over pts.

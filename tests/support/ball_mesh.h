@@ -59,13 +59,14 @@ inline BallMesh sphere_ball(int n, const SphereTarget& s) {
   return b;
 }
 
-/// Triangles that are not strictly positive about the centre (folded), by
-/// GMP rationals.
-inline std::size_t oracle_folded_count(const std::vector<Point3>& pts, const std::vector<Triangle>& tris,
-                                       const Point3& centre) {
-  std::size_t n = 0;
-  for (const Triangle& t : tris) n += rational_orientation(centre, pts[t[0]], pts[t[1]], pts[t[2]]) != Sign::Positive;
-  return n;
+/// Per triangle, whether it is not strictly positive about the centre
+/// (folded), by GMP rationals.
+inline std::vector<std::uint8_t> oracle_folded(const std::vector<Point3>& pts, const std::vector<Triangle>& tris,
+                                               const Point3& centre) {
+  std::vector<std::uint8_t> f(tris.size());
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    f[i] = rational_orientation(centre, pts[tris[i][0]], pts[tris[i][1]], pts[tris[i][2]]) != Sign::Positive;
+  return f;
 }
 
 /// | |p - c| - r | in long double.

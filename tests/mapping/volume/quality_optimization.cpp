@@ -25,6 +25,11 @@ using vsdm::test::BallMesh;
 
 namespace {
 
+std::size_t folded(const std::vector<Point3>& pts, const std::vector<vsdm::Triangle>& tris, const Point3& centre) {
+  const std::vector<std::uint8_t> f = vsdm::test::oracle_folded(pts, tris, centre);
+  return static_cast<std::size_t>(std::count(f.begin(), f.end(), 1));
+}
+
 bool ball_positive(const TetMesh& m, const vsdm::MeshTopology& topo, std::int32_t v) {
   for (const std::int32_t t : topo.one_ball(v)) {
     const vsdm::Tet& k = m.tets[t];
@@ -87,7 +92,7 @@ Crushed crushed_ball(const vsdm::SphereTarget& s, int n, std::uint64_t seed) {
       crush(m, c.topo, v, y, [](const Point3& p) { return p; }, [] { return true; });
     } else {
       crush(m, c.topo, v, y, [&](const Point3& p) { return s.project(p); },
-            [&] { return vsdm::test::oracle_folded_count(m.points, c.model.boundary, centre) == 0; });
+            [&] { return folded(m.points, c.model.boundary, centre) == 0; });
     }
   }
   return c;
@@ -113,7 +118,7 @@ TEST_CASE("v9 raises crushed tets and triangles above the floors and keeps the c
     for (const vsdm::Tet& k : m.tets)
       CHECK(vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) ==
             vsdm::Sign::Positive);
-    CHECK(vsdm::test::oracle_folded_count(m.points, c.model.boundary, s.centre()) == 0);
+    CHECK(folded(m.points, c.model.boundary, s.centre()) == 0);
     for (std::size_t v = 0; v < m.points.size(); ++v)
       if (c.model.surface_of[v] == 0) CHECK(vsdm::test::sphere_distance(s, m.points[v]) <= 1e-12L * 2);
     // The floors are met, by the metrics' own figures.
