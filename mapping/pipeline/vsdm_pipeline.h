@@ -107,7 +107,7 @@ struct VsdmOptions {
   std::size_t inner_attempts = 3;
   /// v9: passes of the quality optimisation (0: no v9) and its goal (the
   /// elements scoring below it are worked on; 1 means "at the floors").
-  std::size_t quality_passes = 12;
+  std::size_t quality_passes = 40;
   double quality_goal = 2.0;
   MsdmOptions msdm;                  ///< v1 and v5 (seed and on_stage are set per call)
   /// The work bound of each correction step (v3, and v7 per attempt):

@@ -462,8 +462,8 @@ void check_input(const TetMesh& mesh, const TetMesh& model, const MeshTopology& 
   if (!opt.fixed.empty() && opt.fixed.size() != nv)
     throw std::invalid_argument("optimize_quality: fixed must be empty or have one entry per vertex");
   if (!(opt.volume_share_floor > 0 && opt.shape_floor > 0 && opt.area_share_floor > 0 && opt.angle_floor > 0 &&
-        opt.goal >= 1))
-    throw std::invalid_argument("optimize_quality: the floors must be positive and the goal at least 1");
+        opt.goal >= 1 && opt.min_gain >= 0))
+    throw std::invalid_argument("optimize_quality: the floors must be positive, the goal at least 1 and min_gain not negative");
   for (const std::int32_t s : opt.surface_of)
     if (s < -1 || s >= static_cast<std::int32_t>(surfaces.size()))
       throw std::invalid_argument("optimize_quality: surface_of holds " + std::to_string(s) + ", expected -1 to " +
@@ -534,11 +534,18 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     }
     ++rep.passes;
     o.refresh_totals();
+    const double smallest = std::min(last.min_tet_score, last.min_triangle_score);
     std::size_t moves = 0;
     for (const std::int32_t v : o.work())
       if (!visit(v, false, rep.passes, moves)) break;
     tick(rep.passes, moves, false, true);
-    rep.converged = moves == 0 || (last.tets_below_goal == 0 && last.triangles_below_goal == 0);
+    const bool above_floors = last.tets_below_floor == 0 && last.triangles_below_floor == 0;
+    // A score before the pass at or below zero (binary64, on a crushed tet)
+    // is never a small gain away.
+    const bool small_gain =
+        smallest > 0 && std::min(last.min_tet_score, last.min_triangle_score) < smallest * (1 + opt.min_gain);
+    rep.converged = moves == 0 || (last.tets_below_goal == 0 && last.triangles_below_goal == 0) ||
+                    (above_floors && small_gain);
   }
   // Polish: where v9 moved, lower the distortion without lowering a capped
   // score, for polish_sweeps sweeps and then while Table 1's figures are

@@ -75,7 +75,15 @@ struct QualityOptimizationOptions {
   /// lies on, or -1 for a free vertex (as SurfaceCorrectionOptions).
   std::vector<std::int32_t> surface_of;
   std::vector<std::uint8_t> fixed;   ///< empty, or one entry per vertex: non-zero never moves
-  std::size_t max_passes = 12;
+  /// Passes stop at max_passes, or earlier: when a pass moves nothing,
+  /// when nothing is below the goal, or when nothing is below the floors and
+  /// the pass raised the smallest score by less than min_gain times its
+  /// value before the pass (above the floors the passes only buy margin,
+  /// more slowly each time).
+  /// 40: on our brain and liver the smallest score still rose 1-5 % a pass
+  /// after 12 passes, with elements below the floors until pass 22 (liver).
+  std::size_t max_passes = 40;
+  double min_gain = 0.01;
   /// Then sweeps over the vertices v9 moved and their link vertices, each
   /// move lowering the ball's distortion without lowering a capped score:
   /// polish_sweeps of them, and more (up to max_polish_sweeps in all) while
@@ -122,7 +130,7 @@ struct QualityOptimizationReport {
   std::size_t refused_sign = 0;       ///< best trials refused: a tet of the ball would not be positive (exact)
   std::size_t refused_fold = 0;       ///< ... a surface triangle would fold (exact)
   std::size_t refused_off_target = 0; ///< ... farther than the tolerance from the target
-  bool converged = false;             ///< a pass moved nothing, or nothing was below the goal
+  bool converged = false;             ///< a pass moved nothing, nothing was below the goal, or min_gain (options)
   bool budget_exhausted = false;      ///< max_passes or max_visits ran out first
   /// Tets below the floor before and at or above it after (what was raised).
   std::vector<std::int32_t> raised_tets;

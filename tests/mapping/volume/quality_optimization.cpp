@@ -165,6 +165,47 @@ TEST_CASE("v9: fixed vertices stay bit-identical, the budget is kept, and the sm
   CHECK(min_tet_score(c.model.mesh, m) >= before);
 }
 
+TEST_CASE("v9 stops early only above the floors, when a pass gains less than min_gain", "[quality_optimization]") {
+  const vsdm::SphereTarget s({0, 0, 0}, 1.0);
+  Crushed c = crushed_ball(s, 6, 2);
+  std::vector<vsdm::ConstrainedSurface> surfaces{{&s, c.model.boundary}};
+  vsdm::QualityOptimizationOptions o;
+  o.surface_of = c.model.surface_of;
+  o.polish_sweeps = 0;
+  o.goal = 50;     // far above the floors: the passes go on above them
+  o.min_gain = 0;  // passes until one moves nothing or max_passes
+  // Elements below the floors and the smallest score after each pass of
+  // the full run.
+  std::vector<std::size_t> below;
+  std::vector<double> smallest;
+  o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
+    if (p.done && !p.polish) below.push_back(p.below_floor), smallest.push_back(p.min_score);
+  };
+  TetMesh full = c.mapped.mesh;
+  const vsdm::QualityOptimizationReport rf = vsdm::optimize_quality(full, c.model.mesh, c.topo, surfaces, o);
+  REQUIRE(below.size() == rf.passes);
+  // Any gain is too small: the run stops after the first pass that ends
+  // above the floors and started from a positive smallest score (a crushed
+  // tet's binary64 score can be zero or below), with the same passes as the
+  // full run up to there, and ends above the floors by the metrics' figures.
+  std::size_t expected = 0;
+  for (std::size_t p = 0; p < below.size() && expected == 0; ++p) {
+    const double start = p == 0 ? std::min(rf.before.min_tet_score, rf.before.min_triangle_score) : smallest[p - 1];
+    if (below[p] == 0 && start > 0) expected = p + 1;
+  }
+  REQUIRE(expected > 0);
+  REQUIRE(expected < rf.passes);
+  o.min_gain = 1e300;
+  o.progress = nullptr;
+  TetMesh early = c.mapped.mesh;
+  const vsdm::QualityOptimizationReport re = vsdm::optimize_quality(early, c.model.mesh, c.topo, surfaces, o);
+  CHECK(re.converged);
+  CHECK(!re.budget_exhausted);
+  CHECK(re.passes == expected);
+  CHECK(min_tet_score(c.model.mesh, early) >= 1.0);
+  CHECK(min_area_share(c.model.mesh, early, c.model.boundary) >= 0.01);
+}
+
 TEST_CASE("v9 refuses bad input", "[quality_optimization]") {
   const vsdm::SphereTarget s({0, 0, 0}, 1.0);
   Crushed c = crushed_ball(s, 3, 1);
@@ -178,6 +219,9 @@ TEST_CASE("v9 refuses bad input", "[quality_optimization]") {
   vsdm::QualityOptimizationOptions free_on_surface = o;
   free_on_surface.surface_of.assign(m.points.size(), -1);
   CHECK_THROWS_AS(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, free_on_surface), std::invalid_argument);
+  vsdm::QualityOptimizationOptions negative_gain = o;
+  negative_gain.min_gain = -0.5;
+  CHECK_THROWS_AS(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, negative_gain), std::invalid_argument);
   std::swap(m.tets[0][0], m.tets[0][1]);
   CHECK_THROWS_AS(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o), std::invalid_argument);
   m = c.mapped.mesh;
