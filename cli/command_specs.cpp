@@ -13,7 +13,8 @@ constexpr OptionSpec kReport{"report", "R.json", "write the JSON report there, a
 constexpr OptionSpec kInner{"inner", "LABELS",
                             "one internal structure per option (repeatable): a label or a set, 12 or 4,43"};
 constexpr OptionSpec kChords{"chords", "both|outer|none",
-                             "split the structures' chords after meshing: inner and outer (default), outer, none"};
+                             "split chords after meshing: the structures' inner and outer ones and the outer "
+                             "boundary's (both, the default); outer: not the structures' inner chords; none: no split"};
 
 std::vector<CommandSpec> make_specs() {
   return {

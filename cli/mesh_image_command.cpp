@@ -508,7 +508,15 @@ int run_mesh_image(const Args& args) {
 
   progress("meshed: " + std::to_string(model.mesh.points.size()) + " vertices, " +
            std::to_string(model.mesh.tets.size()) + " tets");
-  if (chords && !structures.empty()) text += split_chords_for_output(model.mesh, structures, *chords, j, progress);
+  if (chords) {
+    // The outer boundary's chords too (as vsdm prepare splits them): a tet
+    // with four OMS vertices has no free vertex, and on the sphere it goes
+    // flat (issue 13).
+    ChordSplitOptions co;
+    co.sides = *chords;
+    co.boundary = true;
+    text += split_chords_for_output(model.mesh, structures, co, j, progress);
+  }
   ModelOutcome r = finish_model(model.mesh, out_path, structures, max_ids, j, progress);
   if (r.exit_code == kInvalidMesh) {
     // Say what would fix it: the voxels usually showed it already.

@@ -66,7 +66,11 @@ int run_phantom(const Args& args) {
   j.end_object();
 
   const std::vector<std::vector<std::int32_t>> structures{{kPhantomLeftPutamen}, {kPhantomRightPutamen}};
-  const std::string chord_text = chords ? split_chords_for_output(mesh, structures, *chords, j, progress) : "";
+  // The outer boundary's chords too, as in mesh-image.
+  ChordSplitOptions co;
+  if (chords) co.sides = *chords;
+  co.boundary = true;
+  const std::string chord_text = chords ? split_chords_for_output(mesh, structures, co, j, progress) : "";
   const ModelOutcome r = finish_model(mesh, out_path, structures, max_ids, j, progress);
   const double total = progress.seconds();
   j.key("timings_ms").begin_object();
