@@ -31,7 +31,9 @@ def test_the_worked_example_of_docs_python_md_runs(tmp_path):
     out = r.stdout
     assert "CERTIFIED: all" in out and "Table 1: IT 0," in out
     assert "0 flat, 0 inverted" in out
-    assert "MAPPABLE: " in out and "5319 tets reordered" in out
+    # Every tet of the mirrored copy is reordered: as many as the phantom has.
+    tets = re.search(r"vertices, (\d+) tets, labels", out)
+    assert tets and "MAPPABLE: " in out and "%s tets reordered" % tets.group(1) in out
     assert "refused: the target dict" in out and "cube" in out
     m = meshio.read(str(tmp_path / "mapped.vtu"))
     assert "e_vol" in m.cell_data

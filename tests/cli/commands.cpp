@@ -53,7 +53,9 @@ TEST_CASE("vsdm demo maps the phantom and certifies the map", "[cli]") {
   CHECK(r.status == 0);
   CHECK(r.output.find("demo passed") != std::string::npos);
   CHECK(r.output.find("Table 1") != std::string::npos);
-  CHECK(r.output.find("verdict    CERTIFIED: all 5319 tets") != std::string::npos);
+  // The default phantom: 5,319 tets from Mesh_3, 6,060 after its chords
+  // (the structures' and the outer boundary's) are split.
+  CHECK(r.output.find("verdict    CERTIFIED: all 6060 tets") != std::string::npos);
 }
 
 TEST_CASE("check certifies a clean mesh and writes the JSON report", "[cli]") {
@@ -353,9 +355,10 @@ TEST_CASE("phantom splits chords by default, and split-chords does the same to a
   REQUIRE(m1.points.size() > m0.points.size());
   CHECK(std::equal(m0.points.begin(), m0.points.end(), m1.points.begin()));
 
-  // split-chords on the unsplit phantom writes the same bytes.
-  const Run s = run("split-chords " + (d / "raw.mesh") + " " + (d / "split.mesh") + " --inner 12 --inner 51 --report " +
-                    (d / "split.json"));
+  // split-chords --boundary on the unsplit phantom writes the same bytes
+  // (phantom splits the outer boundary's chords too).
+  const Run s = run("split-chords " + (d / "raw.mesh") + " " + (d / "split.mesh") +
+                    " --inner 12 --inner 51 --boundary --report " + (d / "split.json"));
   INFO(s.output);
   CHECK(s.status == 0);
   CHECK(s.output.find("verdict    MAPPABLE") != std::string::npos);
