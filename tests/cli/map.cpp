@@ -124,18 +124,33 @@ TEST_CASE("vsdm map certifies the default phantom with two automatic inner targe
   check_map_file(d / "p.mesh", d / "m2.mesh");
 }
 
-TEST_CASE("vsdm map with one inner structure, deterministic per seed and thread count", "[cli][map]") {
+TEST_CASE("vsdm map with one inner structure gives the same bytes at 1 2 and 4 threads and certifies each", "[cli][map]") {
   TempDir d;
   REQUIRE(run("phantom " + (d / "p.mesh") + " --seed 3 --quiet").status == 0);
   write(d / "t.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
                       " \"inner\": [{\"label\": 51, \"shape\": \"auto\"}]}\n");
   const std::string base = "map " + (d / "p.mesh") + " --target " + (d / "t.json") + " --quiet --seed 7 -o ";
-  const Run a = run(base + (d / "a.mesh"));
+  // The default (every core), then 1, 2 and 4 threads: certified each time
+  // (exit 0, the file checked here independently) and the same bytes.
+  const Run a = run(base + (d / "a.mesh") + " --report " + (d / "a.json"));
   CHECK(a.status == 0);
   check_map_file(d / "p.mesh", d / "a.mesh");
-  const Run b = run(base + (d / "b.mesh") + " --threads 2");
-  CHECK(b.status == 0);
-  CHECK(vsdm::read_file(d / "a.mesh") == vsdm::read_file(d / "b.mesh"));
+  const std::string bytes = vsdm::read_file(d / "a.mesh");
+  for (const int threads : {1, 2, 4}) {
+    const std::string out = d / ("t" + std::to_string(threads) + ".mesh");
+    const std::string rep = d / ("t" + std::to_string(threads) + ".json");
+    const Run r = run(base + out + " --threads " + std::to_string(threads) + " --report " + rep);
+    INFO(threads << " threads: " << r.output);
+    CHECK(r.status == 0);
+    check_map_file(d / "p.mesh", out);
+    CHECK(vsdm::read_file(out) == bytes);
+    // The report names the threads used.
+    CHECK(json_number(vsdm::read_file(rep), "threads") == threads);
+  }
+  // The same seed twice: the same bytes (the determinism of one thread count).
+  const Run again = run(base + (d / "again.mesh") + " --threads 2");
+  CHECK(again.status == 0);
+  CHECK(vsdm::read_file(d / "again.mesh") == bytes);
 }
 
 TEST_CASE("vsdm map refuses bad input with clear errors", "[cli][map]") {
