@@ -170,5 +170,26 @@ if wanted headhull_tetgen || wanted headhull_gmsh; then surfaces "$out/work/head
 tg headhull_tetgen headhull_surf 2 pqAQ
 gm headhull_gmsh headhull_surf 2 5
 
+# --- Hand-made defects (defects.py): tets relabelled into structure 12 of a
+# valid Mesh_3 mesh: a one-tet island, a pinch at a vertex and at an edge, a
+# chain to the outer boundary, a handle. prepare must repair each or refuse.
+defect() {  # name source kind
+  local name=$1 src=$2 kind=$3
+  wanted "$name" || return 0
+  if [ "$src" = phantom_m3 ]; then
+    step "$out/meshes/$src.mesh" "$src" "$vsdm" phantom "$out/meshes/$src.mesh" --size 5000 --chords none
+  else
+    step "$out/meshes/$src.mesh" "$src" "$vsdm" mesh-image "$brain" "$out/meshes/$src.mesh" --inner 12 --inner 51 \
+      --chords none --size 4 --seed 1
+  fi
+  step "$out/meshes/$name.mesh" "$name" "$py" "$here/defects.py" "$out/meshes/$src.mesh" 12 "$kind" \
+    "$out/meshes/$name.mesh"
+  add "$name" "hand-made ($src)" "meshes/$name.mesh" "12,51"
+}
+for kind in island vertex edge boundary handle; do
+  defect "phantom_$kind" phantom_m3 "$kind"
+  defect "brain_$kind" brain_m3_s4 "$kind"
+done
+
 mv "$manifest.tmp" "$manifest"
 echo "build_corpus: $(wc -l <"$manifest") meshes listed in $manifest"

@@ -2,9 +2,10 @@
 # Runs every mesh of a corpus built by build_corpus.sh through the steps a
 # user takes, one mesh at a time (the maps are heavy: never two at once):
 #
-#   1. `vsdm prepare IN P --inner L...` when the tool has it, else `vsdm
-#      split-chords IN P --inner L...` (the inner and outer chords of the
-#      structures); a mesh without inner structure is mapped as it is;
+#   1. `vsdm prepare IN P --inner L... --report R.prepare.json` (every mesh,
+#      with or without inner structures: vertex order, structure repairs,
+#      the chords of the structures and of the outer boundary); a refusal
+#      ends the mesh's run with prepare's reason;
 #   2. `vsdm check P --inner L... --json` (sizes, the structures' share);
 #   3. `vsdm map P --target T.json -o OUT --report R.json` under
 #      /usr/bin/time -v, T the unit sphere holding one automatic ellipsoid
@@ -29,8 +30,6 @@ timeout_s=${MAP_TIMEOUT:-1800}
 manifest=$out/manifest.tsv
 [ -f "$manifest" ] || { echo "run_corpus: no $manifest (run build_corpus.sh first)" >&2; exit 2; }
 mkdir -p "$out/prepared" "$out/mapped" "$out/reports" "$out/targets" "$out/logs"
-have_prepare=0
-"$vsdm" prepare --help >/dev/null 2>&1 && have_prepare=1
 
 while IFS=$'\t' read -r name mesher file labels; do
   if [ "${#only[@]}" -gt 0 ]; then
@@ -49,22 +48,15 @@ while IFS=$'\t' read -r name mesher file labels; do
     done
   fi
   prepared=$out/prepared/$name.mesh
-  if [ "${#inner[@]}" -eq 0 ]; then
-    "$vsdm" convert "$out/$file" "$prepared" >"$out/logs/$name.prepare.log" 2>&1
-  elif [ "$have_prepare" -eq 1 ]; then
-    "$vsdm" prepare "$out/$file" "$prepared" "${inner[@]}" --report "$out/reports/$name.prepare.json" \
-      >"$out/logs/$name.prepare.log" 2>&1
-  else
-    "$vsdm" split-chords "$out/$file" "$prepared" "${inner[@]}" --report "$out/reports/$name.prepare.json" \
-      >"$out/logs/$name.prepare.log" 2>&1
-  fi
+  /usr/bin/time -v -o "$out/reports/$name.prepare.time" "$vsdm" prepare "$out/$file" "$prepared" ${inner[@]+"${inner[@]}"} \
+    --report "$out/reports/$name.prepare.json" >"$out/logs/$name.prepare.log" 2>&1
   status=$?
   if [ "$status" -ne 0 ]; then
     echo "   prepare refused (exit $status): $(grep -m1 -E 'verdict|error' "$out/logs/$name.prepare.log")"
     printf '{"refused": "prepare", "exit_code": %d}\n' "$status" >"$out/reports/$name.map.json"
     continue
   fi
-  "$vsdm" check "$prepared" "${inner[@]}" --json "$out/reports/$name.check.json" >/dev/null 2>&1
+  "$vsdm" check "$prepared" ${inner[@]+"${inner[@]}"} --json "$out/reports/$name.check.json" >/dev/null 2>&1
   list=$(IFS=,; echo "${entries[*]:-}")
   printf '{"outer": {"type": "sphere", "center": [0, 0, 0], "radius": 1}, "inner": [%s]}\n' "$list" \
     >"$out/targets/$name.json"

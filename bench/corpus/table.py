@@ -42,6 +42,29 @@ def gnu_time(path):
     return secs, cpu, (int(peak) / 1024 if peak else None)
 
 
+def prepare_changes(prep):
+    """What vsdm prepare changed: tets reordered, tets relabelled, chord splits."""
+    if not prep:
+        return "-"
+    parts = []
+    reordered = (prep.get("orientation") or {}).get("reordered") or 0
+    if reordered:
+        parts.append(f"{reordered} reordered")
+    relabelled = prep.get("relabelled") or []
+    if relabelled:
+        parts.append(f"{len(relabelled)} relabelled")
+    ch = prep.get("chords") or {}
+    if ch.get("vertices_added"):
+        parts.append(f"+{ch['vertices_added']} v, +{ch['tets_added']} t")
+    return "; ".join(parts) or "none"
+
+
+def short_reason(verdict):
+    """'94 non-positive tets' from a NOT CERTIFIED verdict line."""
+    m = re.search(r"(\d+ non-positive tets)", verdict)
+    return m.group(1) if m else verdict[:80]
+
+
 def main():
     out = sys.argv[1]
     rows = []
@@ -54,21 +77,17 @@ def main():
         tets = topo.get("tets")
         inner_tets = sum(s.get("tets", 0) for s in topo.get("structures", []))
         ims = [s.get("surface_vertices") for s in topo.get("structures", [])]
-        ch = prep.get("chords") or {}
-        changes = "-"
-        if "vertices_added" in ch:
-            changes = f"+{ch['vertices_added']} v, +{ch['tets_added']} t"
-        elif prep.get("changes") is not None:
-            changes = str(prep["changes"])
+        changes = prepare_changes(prep)
         wall, cpu, peak = gnu_time(os.path.join(out, "reports", name + ".time"))
         t1 = rep.get("table1") or {}
         after = t1.get("after_v8") or {}
         if rep.get("refused"):
-            verdict = f"refused by {rep['refused']} (exit {rep.get('exit_code')})"
+            why = (prep.get("refusal") or {}).get("reason", "")
+            verdict = f"refused by {rep['refused']} (exit {rep.get('exit_code')}): {why}".rstrip(": ")
         elif rep.get("killed"):
             verdict = f"killed after {rep.get('timeout_s')} s"
         elif "certified" in rep:
-            verdict = "yes" if rep["certified"] else "no"
+            verdict = "yes" if rep["certified"] else "no: " + short_reason(rep.get("verdict", ""))
         else:
             verdict = "not run"
         def f(x, fmt):
@@ -87,7 +106,9 @@ def main():
     for r in rows:
         print("| " + " | ".join(r) + " |")
     done = [r for r in rows if r[10] == "yes"]
-    print(f"\n{len(done)} of {len(rows)} meshes certified, from {len(set(r[0] for r in done))} meshers.")
+    under5 = [r for r in done if r[7] != "-" and float(r[7]) < 300]
+    print(f"\n{len(done)} of {len(rows)} meshes certified, from {len(set(r[0] for r in done))} meshers; "
+          f"{len(under5)} of them in under 5 minutes.")
 
 
 if __name__ == "__main__":
