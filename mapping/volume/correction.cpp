@@ -18,7 +18,8 @@ class Corrector {
  public:
   Corrector(TetMesh& mesh, const CorrectionOptions& opt, CorrectionReport& rep)
       : mesh_(mesh), opt_(opt), rep_(rep), topo_(MeshTopology::build(mesh)), sign_(mesh.tets.size()),
-        moved_at_(mesh.points.size(), 0), failed_at_(mesh.points.size(), 0), meter_(opt.budget) {
+        moved_at_(mesh.points.size(), 0), failed_at_(mesh.points.size(), 0), region_cursor_(opt.region_start),
+        meter_(opt.budget) {
     for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
       sign_[t] = tet_orientation(mesh, t);
       if (sign_[t] != Sign::Positive) ++bad_;
@@ -27,6 +28,7 @@ class Corrector {
   }
 
   std::size_t bad() const { return bad_; }
+  std::int32_t region_resume() const { return region_cursor_; }
 
   // The work spent: kernel searches and tet orientations (see
   // CorrectionBudget).
@@ -61,13 +63,27 @@ class Corrector {
   // attempt, none without; another seed's region is another region.)
   std::size_t region_round(CorrectionReport& rep) {
     std::size_t moves = 0;
+    // Seeds in ascending id order, from where the last region step stopped.
     std::vector<std::int32_t> seeds;
     for (std::size_t t = 0; t < sign_.size(); ++t)
       if (sign_[t] != Sign::Positive) seeds.push_back(static_cast<std::int32_t>(t));
+    std::rotate(seeds.begin(), std::lower_bound(seeds.begin(), seeds.end(), std::max(0, region_cursor_)), seeds.end());
+    region_cursor_ = -1;
+    // This round's share of the work left (CorrectionOptions::region_share).
+    const std::size_t total = opt_.budget.work;
+    const std::size_t limit =
+        total == 0 ? SIZE_MAX
+                   : work() + static_cast<std::size_t>(std::clamp(opt_.region_share, 0.0, 1.0) *
+                                                       static_cast<double>(total - std::min(total, work())));
+    const auto share_spent = [&] { return work() >= limit; };
     std::vector<std::uint8_t> in_set(mesh_.points.size(), 0);
     for (std::int32_t t0 : seeds) {
       if (sign_[t0] == Sign::Positive) continue;  // fixed by an earlier region
       if (out_of_budget()) break;
+      if (share_spent()) {
+        region_cursor_ = t0;
+        break;
+      }
       std::vector<std::int32_t> set;
       for (std::int32_t v : mesh_.tets[t0])
         if (!opt_.fixed[v] && !in_set[v]) {
@@ -84,7 +100,7 @@ class Corrector {
               set.push_back(w);
             }
         if (ring > 1 && set.size() == n) break;  // the region cannot grow: nothing new to try
-        if (out_of_budget()) break;
+        if (out_of_budget() || share_spent()) break;
         ++rep.region_attempts;
         if (relax_set(set, false, rep) || (!out_of_budget() && relax_set(set, true, rep))) {
           ++moves;
@@ -371,6 +387,7 @@ class Corrector {
   // Budget state: tet orientations evaluated (work besides the kernels'),
   // the moves of the current round so far, the meter.
   std::size_t orientations_ = 0, round_moves_ = 0;
+  std::int32_t region_cursor_;  // the seed where the last region step stopped (its share spent), or -1
   WorkMeter meter_;
 };
 
@@ -512,6 +529,7 @@ CorrectionReport correct_inversions(TetMesh& mesh, const CorrectionOptions& opt)
   }
   if (c.stopped()) rep.stop = *c.stopped();
   rep.work = c.work();
+  rep.region_resume = c.region_resume();
   rep.after = exact_census(mesh);
   if (!rep.after.all_positive()) rep.stuck = c.stuck(rep.kernel);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

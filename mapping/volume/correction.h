@@ -121,6 +121,18 @@ struct CorrectionOptions {
   /// its size times its sweeps).
   std::size_t region_rings = 6;
   std::size_t max_region_vertices = 96;
+  /// The largest share (0 to 1) of the work budget left that the region
+  /// step of one round may spend (no effect without a work budget). The
+  /// regions of a large stuck cluster can each cost millions of units and
+  /// rarely pay; unshared, the first round's regions spent a whole v7
+  /// budget (issue 12: the 40k phantom, 94 tets left), leaving nothing for
+  /// the vertex moves of later rounds, which the region moves unlock, nor
+  /// for method 2's surface moves. The next round's regions start at the
+  /// seed where this one stopped.
+  double region_share = 0.25;
+  /// The tet id from which the first round's region step takes its seeds
+  /// (a caller resuming an earlier run's CorrectionReport::region_resume).
+  std::int32_t region_start = 0;
   CorrectionBudget budget;
   /// Called after every round and at every heartbeat (progress on long runs).
   std::function<void(const CorrectionProgress&)> progress;
@@ -143,6 +155,11 @@ struct CorrectionReport {
   std::size_t improving_moves = 0;   ///< least-violating moves (empty kernel, fewer bad tets around v)
   std::size_t region_moves = 0;      ///< neighbourhoods of stuck clusters relaxed together
   std::size_t region_attempts = 0;   ///< neighbourhoods tried (each ring of each region)
+  /// The seed tet where the last region step stopped because its share of
+  /// the budget was spent (seeds from there on untried), or -1 when it
+  /// tried every seed; CorrectionOptions::region_start when no region step
+  /// ran.
+  std::int32_t region_resume = -1;
   std::size_t undone_moves = 0;      ///< certified moves the touched-tet census refused (expected 0)
   std::size_t cached_kernels = 0;    ///< kernel analyses skipped: link unchanged since a failure
   KernelStats kernel;

@@ -508,7 +508,9 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
 
   Census cur = rep.before;
   bool method1_ran = false;
+  std::int32_t method1_resume = -1;  // untried region seeds of the last method-1 run (its region share spent)
   const auto method1 = [&] {
+    m1.region_start = std::max(0, method1_resume);
     m1.budget = opt.budget;
     if (opt.budget.work > 0) m1.budget.work = opt.budget.work - std::min(opt.budget.work, work());
     if (opt.budget.seconds > 0) m1.budget.seconds = std::max(1e-3, opt.budget.seconds - meter.seconds());
@@ -520,6 +522,7 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     rep.method1_work += r1.work;
     ++rep.method1_runs;
     method1_ran = true;
+    method1_resume = r1.region_resume;
     const std::size_t m = r1.vertex_moves + r1.neighbour_moves + r1.improving_moves + r1.region_moves;
     rep.method1_moves += m;
     cur = r1.after;
@@ -556,9 +559,10 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
       sc.load(cur);
     }
     // Correction method 1 on what is left, when the surface moves changed
-    // its problem or it has not run yet (a stuck method 1 stays stuck on
-    // unchanged positions).
-    if (!cur.all_positive() && !stopped() && (moves > 0 || !method1_ran) && sc.method1_has_work(cur))
+    // its problem, it has not run yet, or its region step has seeds left
+    // untried (a stuck method 1 stays stuck on unchanged positions).
+    if (!cur.all_positive() && !stopped() && (moves > 0 || !method1_ran || method1_resume >= 0) &&
+        sc.method1_has_work(cur))
       changes += method1();
     const std::size_t non_positive = cur.total() - cur.positive;
     if (opt.progress) opt.progress({rep.rounds, non_positive, moves, work(), false, false});

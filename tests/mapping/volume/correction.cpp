@@ -158,6 +158,50 @@ TEST_CASE("a work budget stops a deep tangle early, never worse, at the same pla
   CHECK(rc.after.negative + rc.after.zero <= left);
 }
 
+TEST_CASE("a round's region step keeps to its share of the budget and says where to resume", "[correction]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 10;
+  o.jitter = 1.5;
+  const TetMesh input = vsdm::make_cube_mesh(o);
+  const std::size_t tangled = oracle_non_positive(input);
+  vsdm::CorrectionOptions opt;
+  opt.fixed = boundary_fixed(input);
+  // Every third vertex fixed too: single-vertex moves stall, regions run.
+  for (std::size_t v = 0; v < input.points.size(); v += 3) opt.fixed[v] = 1;
+  opt.patience = 1000;
+  opt.budget.work = 20'000'000;
+  opt.budget.heartbeat = 0;
+  // A share of 0.1 %: a round's regions stop after about one attempt, the
+  // next round's start from the seed where they stopped.
+  opt.region_share = 0.001;
+  std::vector<std::size_t> history;
+  opt.progress = [&](const vsdm::CorrectionProgress& p) { history.push_back(p.non_positive); };
+  TetMesh shared = input;
+  const vsdm::CorrectionReport rs = vsdm::correct_inversions(shared, opt);
+  REQUIRE(rs.region_attempts > 0);
+  CHECK(rs.work <= opt.budget.work + 400'000);
+  for (std::size_t i = 1; i < history.size(); ++i) CHECK(history[i] <= history[i - 1]);
+  const std::size_t left = oracle_non_positive(shared);
+  CHECK(left == rs.after.negative + rs.after.zero);
+  CHECK(left < tangled);
+  CHECK(rs.region_resume >= -1);
+  CHECK(rs.region_resume < static_cast<std::int32_t>(input.tets.size()));
+  for (std::size_t v = 0; v < shared.points.size(); ++v)
+    if (opt.fixed[v]) REQUIRE(std::memcmp(&shared.points[v], &input.points[v], sizeof(vsdm::Point3)) == 0);
+  // A run that resumes where the last one stopped never makes things worse.
+  CAPTURE(rs.region_resume, left);
+  REQUIRE(left > 0);
+  REQUIRE(rs.region_resume >= 0);
+  {
+    opt.region_start = rs.region_resume;
+    opt.progress = nullptr;
+    const vsdm::CorrectionReport rr = vsdm::correct_inversions(shared, opt);
+    CHECK(rr.before.negative + rr.before.zero == left);
+    CHECK(oracle_non_positive(shared) == rr.after.negative + rr.after.zero);
+    CHECK(rr.after.negative + rr.after.zero <= left);
+  }
+}
+
 TEST_CASE("round limits: rounds first, then patience", "[correction]") {
   CHECK(vsdm::round_limit(3, 3, 0, 5) == vsdm::CorrectionStop::MaxRounds);
   CHECK(vsdm::round_limit(3, 3, 5, 5) == vsdm::CorrectionStop::MaxRounds);
