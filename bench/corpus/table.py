@@ -107,7 +107,7 @@ def main():
         print("| " + " | ".join(r) + " |")
     done = [r for r in rows if r[10] == "yes"]
     under5 = [r for r in done if r[7] != "-" and float(r[7]) < 300]
-    print(f"\n{len(done)} of {len(rows)} meshes certified, from {len(set(r[0] for r in done))} meshers; "
+    print(f"\n{len(done)} of {len(rows)} meshes certified, from {len(set(r[0].split()[0] for r in done))} meshers; "
           f"{len(under5)} of them in under 5 minutes.")
 
 
