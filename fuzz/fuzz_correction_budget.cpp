@@ -20,7 +20,8 @@
 // boundary constrained to the unit sphere (methods 1 and 2); a deep jitter
 // of every interior vertex (up to 1.5 cells), big moves of single vertices
 // (up to 3 cells; constrained ones re-projected onto the sphere), vertices
-// made fixed, and the budget (10^4 to about 4 * 10^6 units) and heartbeat.
+// made fixed, the budget (10^4 to about 4 * 10^6 units) and heartbeat, and
+// method 1's region share and first region seed.
 // Missing bytes read as 0. VSDM_FUZZ_VERBOSE=1 prints what each input did.
 
 #include <algorithm>
@@ -128,6 +129,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   budget.work = 10'000 + (static_cast<std::size_t>(b.u8()) << 14);  // 1e4 .. 4.2e6
   budget.heartbeat = 1'000 + (static_cast<std::size_t>(b.u8()) << 10);
   budget.seconds = 0;  // work only: the result must not depend on time
+  // Method 1's region share (a fifth of the inputs unshared) and the seed its
+  // first region step starts from.
+  const std::uint8_t share_byte = b.u8();
+  const double region_share = share_byte % 5 == 0 ? 1.0 : (1 + share_byte % 64) / 64.0;
+  const std::int32_t region_start = static_cast<std::int32_t>(b.u8() % m.tets.size());
 
   const TetMesh input = m;
   const std::size_t bad_before = rational_non_positive(input);
@@ -140,8 +146,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       opt.fixed = fixed;
       for (std::size_t v = 0; v < mesh.points.size(); ++v) opt.fixed[v] |= on_boundary[v];
       opt.budget = budget;
+      opt.region_share = region_share;
+      opt.region_start = region_start;
       opt.progress = [&](const vsdm::CorrectionProgress& p) { trace.see(p.non_positive, p.work); };
       const vsdm::CorrectionReport r = vsdm::correct_inversions(mesh, opt);
+      if (r.region_resume < -1 || r.region_resume >= static_cast<std::int32_t>(mesh.tets.size()))
+        fail("region_resume " + std::to_string(r.region_resume) + " is no tet id");
       o.work = r.work;
       o.stop = r.stop;
       o.before = r.before.zero + r.before.negative;

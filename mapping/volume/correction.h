@@ -125,7 +125,8 @@ struct CorrectionOptions {
   /// step of one round may spend (no effect without a work budget). The
   /// regions of a large stuck cluster can each cost millions of units and
   /// rarely pay; unshared, the first round's regions spent a whole v7
-  /// budget (issue 12: the 40k phantom, 94 tets left), leaving nothing for
+  /// budget (issue 12: the phantom with a pinch at a vertex, 25 tets left;
+  /// with the share it certifies; docs/benchmarks.md), leaving nothing for
   /// the vertex moves of later rounds, which the region moves unlock, nor
   /// for method 2's surface moves. The next round's regions start at the
   /// seed where this one stopped.
