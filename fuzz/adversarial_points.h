@@ -1,5 +1,6 @@
 #pragma once
-// Fuzzer bytes and adversarial binary64 points, shared by the harnesses of
+// Adversarial binary64 points, made from the fuzzer's bytes (fuzz_bytes.h),
+// shared by the harnesses of
 // the exact layer (fuzz_census, fuzz_inversion_margin, fuzz_float32_census):
 // the places where a floating-point filter or bound can be wrong: raw 64-bit
 // patterns, small integers (exact degeneracies), points within a few ulps of
@@ -13,28 +14,10 @@
 #include <limits>
 #include <vector>
 
+#include "fuzz/fuzz_bytes.h"
 #include "kernel/mesh/tet_mesh.h"
 
 namespace vsdm::fuzz {
-
-/// The fuzzer's bytes, consumed front to back; past the end every read is 0,
-/// so short inputs still make a (small) test.
-class Bytes {
- public:
-  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(u8() | (u8() << 8)); }
-  std::uint64_t u64() {
-    std::uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(u8()) << (8 * i);
-    return v;
-  }
-
- private:
-  const std::uint8_t* p_;
-  std::size_t n_;
-  std::size_t pos_ = 0;
-};
 
 inline double from_bits(std::uint64_t bits) {
   double d;

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/fuzz_bytes.h"
 #include "tests/support/exact_oracle.h"
 #include "kernel/repair/chords.h"
 #include "kernel/generate/cube_mesh.h"
@@ -37,6 +38,8 @@
 #include "kernel/mesh/topology.h"
 
 namespace {
+
+using vsdm::fuzz::Bytes;
 
 using vsdm::Edge;
 using vsdm::Point3;
@@ -46,16 +49,6 @@ using vsdm::TetMesh;
   std::fprintf(stderr, "\nvsdm chords check failed: %s\n", what.c_str());
   __builtin_trap();
 }
-
-class Bytes {
- public:
-  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
-
- private:
-  const std::uint8_t* p_;
-  std::size_t n_, pos_ = 0;
-};
 
 using Face = std::array<std::int32_t, 3>;
 

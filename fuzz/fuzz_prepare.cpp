@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/fuzz_bytes.h"
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/repair/prepare.h"
 #include "tests/support/exact_oracle.h"
@@ -31,22 +32,14 @@
 
 namespace {
 
+using vsdm::fuzz::Bytes;
+
 using vsdm::TetMesh;
 
 [[noreturn]] void fail(const std::string& what) {
   std::fprintf(stderr, "\nvsdm prepare check failed: %s\n", what.c_str());
   __builtin_trap();
 }
-
-class Bytes {
- public:
-  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
-
- private:
-  const std::uint8_t* p_;
-  std::size_t n_, pos_ = 0;
-};
 
 }  // namespace
 

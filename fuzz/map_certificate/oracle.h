@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "fuzz/fuzz_bytes.h"
 #include "tests/support/exact_oracle.h"
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/exact/sign.h"
@@ -33,6 +34,7 @@
 
 namespace mcfuzz {
 
+using vsdm::fuzz::Bytes;
 
 using vsdm::Matrix3;
 using vsdm::Point3;
@@ -44,26 +46,6 @@ using vsdm::Triangle;
   std::fprintf(stderr, "\nvsdm map certificate check failed: %s\n", what.c_str());
   __builtin_trap();
 }
-
-class Bytes {
- public:
-  Bytes(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-  std::uint8_t u8() { return pos_ < n_ ? p_[pos_++] : 0; }
-  std::int8_t s8() { return static_cast<std::int8_t>(u8()); }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(u8() | (u8() << 8)); }
-  std::uint64_t u64() {
-    std::uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(u8()) << (8 * i);
-    return v;
-  }
-  /// A signed fraction in [-1, 1): 0 for a zero byte.
-  double frac() { return s8() / 128.0; }
-
- private:
-  const std::uint8_t* p_;
-  std::size_t n_;
-  std::size_t pos_ = 0;
-};
 
 inline double finite_from_bits(std::uint64_t bits) {
   double d;
