@@ -323,7 +323,7 @@ int run_mesh_image(const Args& args) {
   mo.repair.max_closing_radius = static_cast<int>(o.int_value("max-closing", 8, 0, 64));
   mo.max_vertices = static_cast<std::size_t>(o.int_value("max-vertices", 4000000, 0, 1000000000));
   const std::size_t max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
-  const std::optional<ChordSides> chords = parse_chords_option(o.value("chords"));  // before any work
+  const std::optional<ChordSplitOptions> chords = parse_chords_option(o.value("chords"));  // before any work
   const bool quiet = o.flag("quiet");
   const auto report = o.value("report");
   if (same_file(out_path, image_path)) throw UsageError{"the output would overwrite the input " + image_path};
@@ -508,15 +508,7 @@ int run_mesh_image(const Args& args) {
 
   progress("meshed: " + std::to_string(model.mesh.points.size()) + " vertices, " +
            std::to_string(model.mesh.tets.size()) + " tets");
-  if (chords) {
-    // The outer boundary's chords too (as vsdm prepare splits them): a tet
-    // with four OMS vertices has no free vertex, and on the sphere it goes
-    // flat (issue 13).
-    ChordSplitOptions co;
-    co.sides = *chords;
-    co.boundary = true;
-    text += split_chords_for_output(model.mesh, structures, co, j, progress);
-  }
+  if (chords) text += split_chords_for_output(model.mesh, structures, *chords, j, progress);
   ModelOutcome r = finish_model(model.mesh, out_path, structures, max_ids, j, progress);
   if (r.exit_code == kInvalidMesh) {
     // Say what would fix it: the voxels usually showed it already.

@@ -64,14 +64,14 @@ void check_mesh_paths(const std::string& in, const std::string& out, const std::
 /// --chords both|outer (UsageError otherwise; "none" is the caller's).
 ChordSides parse_chord_sides(const std::string& s);
 /// --chords of mesh-image and phantom: both (the default), outer, or none
-/// (nullopt: no splits).
-std::optional<ChordSides> parse_chords_option(const std::optional<std::string>& value);
+/// (nullopt: no splits). Both and outer split the outer boundary's chords
+/// too (as vsdm prepare does): a tet with four boundary vertices has no free
+/// vertex and goes flat on the sphere.
+std::optional<ChordSplitOptions> parse_chords_option(const std::optional<std::string>& value);
 
 /// Splits the chords of the structures (kernel/repair/chords.h) before a
 /// mesh is written: the report lines ("  chords     ...") and a "chords"
 /// member of j. Implemented in split_chords_command.cpp.
-std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
-                                    ChordSides sides, JsonWriter& j, const Progress& progress);
 std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
                                     const ChordSplitOptions& options, JsonWriter& j, const Progress& progress);
 /// The report lines and the "chords" member of j for splits already made

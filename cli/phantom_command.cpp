@@ -24,7 +24,7 @@ int run_phantom(const Args& args) {
   po.seed = static_cast<std::uint64_t>(o.int_value("seed", 1, 0, INT64_MAX));
   po.cell_size = o.double_value("cell-size", 0.0, 0.5, 100.0);
   const std::size_t max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
-  const std::optional<ChordSides> chords = parse_chords_option(o.value("chords"));  // before any work
+  const std::optional<ChordSplitOptions> chords = parse_chords_option(o.value("chords"));  // before any work
   const bool quiet = o.flag("quiet");
   const auto report = o.value("report");
   if (report && *report == out_path) throw UsageError{"--report must name a file other than the output"};
@@ -66,11 +66,7 @@ int run_phantom(const Args& args) {
   j.end_object();
 
   const std::vector<std::vector<std::int32_t>> structures{{kPhantomLeftPutamen}, {kPhantomRightPutamen}};
-  // The outer boundary's chords too, as in mesh-image.
-  ChordSplitOptions co;
-  if (chords) co.sides = *chords;
-  co.boundary = true;
-  const std::string chord_text = chords ? split_chords_for_output(mesh, structures, co, j, progress) : "";
+  const std::string chord_text = chords ? split_chords_for_output(mesh, structures, *chords, j, progress) : "";
   const ModelOutcome r = finish_model(mesh, out_path, structures, max_ids, j, progress);
   const double total = progress.seconds();
   j.key("timings_ms").begin_object();

@@ -29,9 +29,12 @@ ChordSides parse_chord_sides(const std::string& s) {
   throw UsageError{"--chords expects both, outer or none, found '" + s + "'"};
 }
 
-std::optional<ChordSides> parse_chords_option(const std::optional<std::string>& value) {
+std::optional<ChordSplitOptions> parse_chords_option(const std::optional<std::string>& value) {
   if (value && *value == "none") return std::nullopt;
-  return parse_chord_sides(value.value_or("both"));
+  ChordSplitOptions options;
+  options.sides = parse_chord_sides(value.value_or("both"));
+  options.boundary = true;
+  return options;
 }
 
 std::string chord_report(const ChordSplitResult& r, const std::vector<std::vector<std::int32_t>>& structures,
@@ -122,12 +125,6 @@ std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector
   return chord_report(r, structures, options, ms, j);
 }
 
-std::string split_chords_for_output(TetMesh& mesh, const std::vector<std::vector<std::int32_t>>& structures,
-                                    ChordSides sides, JsonWriter& j, const Progress& progress) {
-  ChordSplitOptions options;
-  options.sides = sides;
-  return split_chords_for_output(mesh, structures, options, j, progress);
-}
 
 void check_mesh_paths(const std::string& in, const std::string& out, const std::optional<std::string>& report) {
   for (const std::string& a : mesh_files(in)) {
