@@ -53,7 +53,7 @@ TEST_CASE("vsdm demo maps the phantom and certifies the map", "[cli]") {
   CHECK(r.status == 0);
   CHECK(r.output.find("demo passed") != std::string::npos);
   CHECK(r.output.find("Table 1") != std::string::npos);
-  // The default phantom: 5,319 tets from Mesh_3, 6,060 after its chords
+  // The default phantom: 4,858 tets from Mesh_3, 6,060 after its chords
   // (the structures' and the outer boundary's) are split.
   CHECK(r.output.find("verdict    CERTIFIED: all 6060 tets") != std::string::npos);
 }
