@@ -102,8 +102,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (m.points != input.points || m.tets != input.tets || m.labels != input.labels) fail("a refusal changed the mesh");
-  if ((r.refusal == vsdm::PrepareRefusal::NonPositive) != non_positive)
-    fail("refused as non-positive: " + std::string(non_positive ? "no" : "yes") + " (" + r.reason + ")");
+  // Prepare's checks run in the order of PrepareRefusal: a tangled mesh may
+  // be refused first for what comes before the geometry (an invalid mesh, a
+  // missing label, no consistent order), never for what comes after it.
+  const bool refused_before_geometry = r.refusal == vsdm::PrepareRefusal::InvalidMesh ||
+                                       r.refusal == vsdm::PrepareRefusal::MissingLabel ||
+                                       r.refusal == vsdm::PrepareRefusal::NotOrientable;
+  if (r.refusal == vsdm::PrepareRefusal::NonPositive && !non_positive)
+    fail("refused as non-positive: yes (" + r.reason + ")");
+  if (non_positive && r.refusal != vsdm::PrepareRefusal::NonPositive && !refused_before_geometry)
+    fail("refused as non-positive: no (" + r.reason + ")");
   if (r.refusal == vsdm::PrepareRefusal::MissingLabel) {
     const bool has12 = std::count(input.labels.begin(), input.labels.end(), 12) > 0;
     const bool has51 = std::count(input.labels.begin(), input.labels.end(), 51) > 0;
