@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 namespace vsdm {
 namespace {
@@ -218,27 +219,47 @@ bool solve4(double m[4][4], double r[4], double x[4]) {
 
 }  // namespace
 
-ApproxMaximin approx_maximin_point(const std::vector<HalfSpace3>& hs, const Box3& box) {
+ApproxMaximin approx_maximin_point(const std::vector<HalfSpace3>& hs, const Box3& box,
+                                   const std::vector<double>& weight) {
   // The LP of exact_lp.h in binary64, over x = (p, t): maximise t subject to
-  // rows a_j . x >= b_j: n_i . p - t >= d_i (unit n_i), the box, t <= span.
+  // rows a_j . x >= b_j: n_i . p - t / w_i >= d_i (unit n_i; w_i the weights
+  // scaled so the smallest is 1, all 1 without weights), the box, and
+  // t <= span times the largest weight.
   // Active-set primal simplex: a vertex is 4 tight rows; leave the first
   // row whose multiplier says t grows off it, enter the first row the
   // step reaches (Bland's rule: no cycling on the many planes through one
   // point that every link has). Bounded by the box and t <= span.
   thread_local std::vector<Plane> planes;
+  thread_local std::vector<double> ws;                   // per plane: its weight
   thread_local std::vector<std::array<double, 5>> rows;  // a (4), b
   ApproxMaximin r;
   planes.clear();
+  ws.clear();
+  const bool weighted = !weight.empty();
+  if (weighted && weight.size() != hs.size())
+    throw std::invalid_argument("approx_maximin_point: one weight per half-space expected");
   Plane pl;
-  for (const HalfSpace3& h : hs)
-    if (unit_plane(h, pl)) planes.push_back(pl);
+  double wmin = INFINITY, wmax = 1;
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    const double w = weighted ? weight[i] : 1.0;
+    if (!(w > 0) || !std::isfinite(w))
+      throw std::invalid_argument("approx_maximin_point: weights must be positive and finite");
+    if (unit_plane(hs[i], pl)) {
+      planes.push_back(pl);
+      ws.push_back(w);
+      wmin = std::min(wmin, w);
+    }
+  }
+  // Scaled so the smallest weight is 1: every row's t coefficient is then
+  // in [-1, 0), as without weights (the simplex's tolerances assume it).
+  for (double& w : ws) wmax = std::max(wmax, w /= wmin);
   double span = 0;
   for (int k = 0; k < 3; ++k) span = std::max(span, box.hi[k] - box.lo[k]);
   r.point = {0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1]), 0.5 * (box.lo[2] + box.hi[2])};
   const auto margin = [&](const Point3& p) {
     double m = INFINITY;
-    for (const Plane& q : planes) m = std::min(m, dot(q.n, p) - q.d);
-    return m;
+    for (std::size_t i = 0; i < planes.size(); ++i) m = std::min(m, (dot(planes[i].n, p) - planes[i].d) * ws[i]);
+    return m * (planes.empty() ? 1.0 : wmin);
   };
   if (planes.empty() || !(span > 0)) {
     r.margin = planes.empty() ? INFINITY : margin(r.point);
@@ -252,18 +273,20 @@ ApproxMaximin approx_maximin_point(const std::vector<HalfSpace3>& hs, const Box3
     rows.push_back(lo);
     rows.push_back(hi);
   }
-  rows.push_back({0, 0, 0, -1, -span});
-  for (const Plane& q : planes) rows.push_back({q.n[0], q.n[1], q.n[2], -1, q.d});
+  const double tmax = span * wmax;
+  rows.push_back({0, 0, 0, -1, -tmax});
+  for (std::size_t i = 0; i < planes.size(); ++i)
+    rows.push_back({planes[i].n[0], planes[i].n[1], planes[i].n[2], -1 / ws[i], planes[i].d});
   const std::size_t nrows = rows.size();
   const auto value = [&](std::size_t j, const double* x) {
     const auto& a = rows[j];
     return a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3];
   };
   // Start: the corner box.lo, t as large as every row allows.
-  double x[4] = {box.lo[0], box.lo[1], box.lo[2], span};
-  std::size_t basis[4] = {0, 2, 4, 6};  // p_k >= lo_k, and t <= span
+  double x[4] = {box.lo[0], box.lo[1], box.lo[2], tmax};
+  std::size_t basis[4] = {0, 2, 4, 6};  // p_k >= lo_k, and t <= tmax
   for (std::size_t j = 7; j < nrows; ++j) {
-    const double allowed = value(j, x) + x[3] - rows[j][4];  // n . p - d
+    const double allowed = (value(j, x) - rows[j][3] * x[3] - rows[j][4]) * ws[j - 7];  // w (n . p - d)
     if (allowed < x[3]) {
       x[3] = allowed;
       basis[3] = j;

@@ -30,12 +30,20 @@ ApproxPolytope approx_kernel_polytope(const std::vector<HalfSpace3>& hs, const B
 /// position, for a thin one a point deep inside: a proposal, never a
 /// decision (exact orientation tests accept or reject it). Degenerate faces
 /// are left out (no position helps them).
+///
+/// With `weight` (one positive finite weight per half-space, else
+/// std::invalid_argument) it maximises the smallest weighted distance
+/// weight_i (n_i . p - d_i) instead. With w_i the area of face i over a
+/// share, this is the position of a vertex that maximises the smallest
+/// volume share of its ball (a tet's volume is its link face's area times
+/// the distance over 3): step v9's volume-share trial.
 struct ApproxMaximin {
   Point3 point{0, 0, 0};
-  double margin = 0.0;      ///< the smallest distance at `point` (binary64; > 0: probably inside)
+  double margin = 0.0;      ///< the smallest (weighted) distance at `point` (binary64; > 0: probably inside)
   std::size_t work = 0;     ///< rows visited (simplex iterations times rows): the work done
 };
-ApproxMaximin approx_maximin_point(const std::vector<HalfSpace3>& hs, const Box3& box);
+ApproxMaximin approx_maximin_point(const std::vector<HalfSpace3>& hs, const Box3& box,
+                                   const std::vector<double>& weight = {});
 
 /// Volume and volume centroid of a polytope (binary64); volume 0 for an
 /// empty or degenerate one.

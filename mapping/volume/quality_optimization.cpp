@@ -239,10 +239,13 @@ class Optimizer {
   // v in its worst tet, and points on the way to each.
   void add_quality_trials(std::int32_t v, const Point3& x, std::vector<Point3>& out) const {
     // The kernel centroid: deep inside the region where the ball is positive.
-    const ApproxPolytope poly = approx_kernel_polytope(link_halfspaces(m_, topo_, v), link_box(m_, topo_, v));
+    const std::vector<HalfSpace3> hs = link_halfspaces(m_, topo_, v);
+    const Box3 box = link_box(m_, topo_, v);
+    const ApproxPolytope poly = approx_kernel_polytope(hs, box);
     Point3 kc;
     if (!poly.empty() && approx_volume_centroid(poly, kc) > 0)
       for (const double f : {1.0, 0.5, 0.2}) out.push_back(lerp(x, kc, f));
+    add_volume_share_trials(v, x, hs, box, out);
     // The apex of a regular tet on the face opposite v in its worst tet.
     std::int32_t worst = -1;
     double ws = INFINITY;
@@ -267,6 +270,45 @@ class Optimizer {
         for (const double f : {1.0, 0.5, 0.25, 0.1, 0.03}) out.push_back(lerp(x, apex, f));
       }
     }
+  }
+
+  // When the volume share is what holds the worst tet of v's ball down:
+  // the position that maximises the smallest volume share of the ball, and
+  // points on the way to it. A tet's volume is its link face's area times
+  // v's distance to that face over 3, so the share ratio rho(t) is that
+  // distance times area(t) / (3 share0(t) W): with the mapped total W held
+  // fixed (a free vertex does not change it), the max-min of rho over the
+  // ball is an LP in v (kernel_polytope.h's, weighted by area / share0). The
+  // kernel centroid and the apex above miss it where several tets of the
+  // ball are thin at once, each pulling v another way.
+  void add_volume_share_trials(std::int32_t v, const Point3& x, const std::vector<HalfSpace3>& hs, const Box3& box,
+                               std::vector<Point3>& out) const {
+    const IdRange ball = topo_.one_ball(v);
+    bool volume_binds = false;
+    double worst = INFINITY;
+    for (const std::int32_t t : ball) {
+      const Tet& k = m_.tets[t];
+      const Point3 &a = m_.points[k[0]], &b = m_.points[k[1]], &c = m_.points[k[2]], &d = m_.points[k[3]];
+      const double rho = signed_volume_approx(a, b, c, d) * inv_w1_ / share0_[t] / opt_.volume_share_floor;
+      const double s = tet_score(t);
+      if (s < worst) worst = s, volume_binds = rho <= s;
+    }
+    if (!volume_binds || !(worst < opt_.goal)) return;
+    std::vector<double> weight;
+    weight.reserve(hs.size());
+    std::size_t i = 0;
+    for (const std::int32_t t : ball) {
+      const HalfSpace3& h = hs[i++];
+      const double u[3] = {h.b[0] - h.a[0], h.b[1] - h.a[1], h.b[2] - h.a[2]};
+      const double w[3] = {h.c[0] - h.a[0], h.c[1] - h.a[1], h.c[2] - h.a[2]};
+      const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      const double area2 = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      // A degenerate face (area 0) is left out by the LP; any weight will do.
+      weight.push_back(area2 > 0 && std::isfinite(area2) && share0_[t] > 0 ? area2 / share0_[t] : 1.0);
+    }
+    const ApproxMaximin mm = approx_maximin_point(hs, box, weight);
+    if (!(mm.margin > 0)) return;
+    for (const double f : {1.0, 0.75, 0.5, 0.25}) out.push_back(lerp(x, mm.point, f));
   }
 
   // A constrained vertex's moves along its target: towards the mean of its

@@ -31,7 +31,10 @@
 //   free vertex         trials: the centroid of its link, the kernel
 //                       centroid (kernel/link/kernel_polytope.h), the apex
 //                       of a regular tet on the face opposite it in its worst
-//                       tet, and points on the way to each;
+//                       tet, when the volume share holds that tet down the
+//                       point that maximises the smallest volume share of
+//                       its ball (an LP, kernel/link/kernel_polytope.h), and
+//                       points on the way to each;
 //   constrained vertex  (OMS on the OTS, IMS on its ITS): the same points
 //                       projected onto its target, the projection of the
 //                       mean of its surface neighbours, and steps along the
