@@ -419,14 +419,18 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
         for (const std::int32_t v : t) so.surface_of[v] = static_cast<std::int32_t>(k + 1);
     }
   so.budget = opt_.correction_budget;
-  const double budget = static_cast<double>(so.budget.work);
+  if (so.budget.work > 0)
+    so.budget.max_work = so.budget.work + opt_.correction_work_per_tet * r_.mapped.tets.size();
+  const double budget = static_cast<double>(so.budget.work), cap = static_cast<double>(so.budget.max_work);
   const SurfaceFloor floor(aligned_, r_.mapped, surfaces, opt_.msdm.m4);
   so.validator = [&](std::int32_t v, const Point3& p, const std::vector<Point3>& x) { return floor.accepts(v, p, x); };
   so.progress = [&](const SurfaceCorrectionProgress& p) {
     std::string text = "round " + std::to_string(p.round) + (p.in_round ? (p.method1 ? " (method 1)" : " (method 2)") : "") +
                        ": " + std::to_string(p.non_positive) + " non-positive";
-    if (budget > 0) text += ", " + fmt(100.0 * static_cast<double>(p.work) / budget, 2) + " % of the work budget";
-    progress(name, budget > 0 ? std::min(1.0, static_cast<double>(p.work) / budget) * 0.999 : -1, text);
+    if (budget > 0)
+      text += ", work " + fmt(static_cast<double>(p.work) / 1e6, 3) + " M units (" + fmt(budget / 1e6) +
+              " M, growing while the count falls, up to " + fmt(cap / 1e6) + " M)";
+    progress(name, budget > 0 ? std::min(1.0, static_cast<double>(p.work) / cap) * 0.999 : -1, text);
   };
   const SurfaceCorrectionReport cr = correct_with_surfaces(r_.mapped, topo_, surfaces, so);
   st.moves = cr.surface_moves + cr.method1_moves;
@@ -435,10 +439,16 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
                      std::to_string(cr.rounds) + " rounds: " + std::to_string(cr.method1_moves) +
                      " method-1 moves, " + std::to_string(cr.surface_moves) + " surface moves (method 2); work " +
                      fmt(static_cast<double>(cr.work) / 1e6) + " M units, stopped: " + to_string(cr.stop));
+  if (cr.budget_extensions > 0)
+    st.notes.push_back("the work budget grew " + std::to_string(cr.budget_extensions) + " times (stretches of " +
+                       fmt(budget / 1e6) + " M units, each granted because the last one lowered the count; cap " +
+                       fmt(cap / 1e6) + " M units)");
   if (cr.stop == CorrectionStop::WorkBudget || cr.stop == CorrectionStop::TimeGuard)
     st.notes.push_back(std::string(cr.stop == CorrectionStop::WorkBudget ? "the work budget (" : "the wall-clock guard (") +
-                       (cr.stop == CorrectionStop::WorkBudget ? fmt(budget / 1e6) + " M units"
-                                                              : fmt(so.budget.seconds) + " s") +
+                       (cr.stop == CorrectionStop::WorkBudget
+                            ? fmt(static_cast<double>(cr.work) / 1e6) + " M units spent: " +
+                                  (cr.work >= so.budget.max_work ? "the cap" : "a stretch without fewer non-positive tets")
+                            : fmt(so.budget.seconds) + " s") +
                        ") ran out: the step hands on its best state, " +
                        std::to_string(cr.after.zero + cr.after.negative) + " non-positive tets");
   for (const StuckCluster& c : cr.stuck)

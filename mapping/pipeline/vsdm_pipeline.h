@@ -116,6 +116,12 @@ struct VsdmOptions {
   /// spends it says so in its notes and hands on what it has (never more
   /// non-positive tets than it got).
   CorrectionBudget correction_budget{200'000'000, 120.0, 20'000'000};
+  /// The growth of that budget (CorrectionBudget::max_work): while each
+  /// stretch of correction_budget.work units ends with fewer non-positive
+  /// tets, the step goes on, up to correction_budget.work plus this many
+  /// units per tet of the mesh (issue 12: v7 on a 515k-tet head spent
+  /// 2e8 units in 3.6 s with the count still falling). 0: no growth.
+  std::size_t correction_work_per_tet = 4000;
   /// Progress: step name ("v1", ...), fraction of the step done (0..1, or
   /// -1 when unknown), a short text.
   std::function<void(const std::string&, double, const std::string&)> progress;

@@ -37,11 +37,12 @@ class Corrector {
   // Whether the budget is spent (or the wall-clock guard fired); also the
   // heartbeat of long rounds.
   bool out_of_budget() {
-    return meter_.spent(work(), [this] {
+    return meter_.spent(work(), bad_, [this] {
       if (opt_.progress) opt_.progress({rep_.rounds + 1, bad_, round_moves_, work(), true});
     });
   }
   const std::optional<CorrectionStop>& stopped() const { return meter_.stop(); }
+  const WorkMeter& meter() const { return meter_; }
 
   // One round over the free vertices of the non-positive tets (step v3).
   std::size_t round(CorrectionReport& rep) {
@@ -69,8 +70,10 @@ class Corrector {
       if (sign_[t] != Sign::Positive) seeds.push_back(static_cast<std::int32_t>(t));
     std::rotate(seeds.begin(), std::lower_bound(seeds.begin(), seeds.end(), std::max(0, region_cursor_)), seeds.end());
     region_cursor_ = -1;
-    // This round's share of the work left (CorrectionOptions::region_share).
-    const std::size_t total = opt_.budget.work;
+    // This round's share of the work left in the budget's current stretch
+    // (CorrectionOptions::region_share; the stretch grows while the run
+    // makes progress, CorrectionBudget).
+    const std::size_t total = meter_.limit();
     const std::size_t limit =
         total == 0 ? SIZE_MAX
                    : work() + static_cast<std::size_t>(std::clamp(opt_.region_share, 0.0, 1.0) *
@@ -450,19 +453,32 @@ std::vector<StuckCluster> stuck_clusters(const TetMesh& mesh, const MeshTopology
   return out;
 }
 
-WorkMeter::WorkMeter(const CorrectionBudget& budget) : budget_(budget), t0_(std::chrono::steady_clock::now()) {}
+WorkMeter::WorkMeter(const CorrectionBudget& budget)
+    : budget_(budget), t0_(std::chrono::steady_clock::now()), limit_(budget.work),
+      cap_(budget.work == 0 ? 0 : std::max(budget.work, budget.max_work)) {}
 
 double WorkMeter::seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
 }
 
-bool WorkMeter::spent(std::size_t work, const std::function<void()>& beat) {
+bool WorkMeter::spent(std::size_t work, std::size_t bad, const std::function<void()>& beat) {
   // The wall clock is read once per this many work units.
   constexpr std::size_t kTimeCheckWork = 1'000'000;
   if (stop_) return true;
-  if (budget_.work > 0 && work >= budget_.work) {
-    stop_ = CorrectionStop::WorkBudget;
-    return true;
+  if (mark_ == SIZE_MAX) mark_ = bad;
+  if (limit_ > 0 && work >= limit_) {
+    // The growth rule (CorrectionBudget): another stretch while the last one
+    // brought the count down, up to the cap.
+    if (bad < mark_ && limit_ < cap_) {
+      const std::size_t stretch = budget_.stretch > 0 ? budget_.stretch : budget_.work;
+      limit_ = std::min(cap_, std::max(work, limit_) + std::max<std::size_t>(1, stretch));
+      mark_ = bad;
+      ++extensions_;
+    }
+    if (work >= limit_) {
+      stop_ = CorrectionStop::WorkBudget;
+      return true;
+    }
   }
   if (budget_.seconds > 0 && work - checked_at_ >= kTimeCheckWork) {
     checked_at_ = work;
@@ -529,6 +545,8 @@ CorrectionReport correct_inversions(TetMesh& mesh, const CorrectionOptions& opt)
   }
   if (c.stopped()) rep.stop = *c.stopped();
   rep.work = c.work();
+  rep.budget_extensions = c.meter().extensions();
+  rep.budget_cap = c.meter().cap();
   rep.region_resume = c.region_resume();
   rep.after = exact_census(mesh);
   if (!rep.after.all_positive()) rep.stuck = c.stuck(rep.kernel);

@@ -37,6 +37,7 @@
 // policy.
 
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -79,8 +80,17 @@ std::optional<CorrectionStop> round_limit(std::size_t rounds, std::size_t max_ro
 /// the development machine; one per tet orientation evaluated), so a run
 /// stops at the same place on every machine; the wall clock is only a last
 /// resort.
+///
+/// The budget grows while the run makes progress (issue 12: on a 515k-tet
+/// head v7 spent a fixed 2e8 units in 3.6 s while the count of tets left was
+/// still falling): when the run has spent `work` units and has fewer
+/// non-positive tets than when it began, it gets another `stretch` units,
+/// and so on while each stretch ends with fewer non-positive tets than it
+/// began with, never beyond `max_work` in all. A stretch without progress,
+/// or the cap, ends the run (CorrectionStop::WorkBudget).
 struct CorrectionBudget {
-  /// Units for the whole run (0: unbounded); about ten million per second
+  /// Units before the first check of progress (0: unbounded); the whole
+  /// budget when max_work is not above it. About ten million per second
   /// of one core of the development machine (docs/untangle.md).
   std::size_t work = 0;
   /// Wall-clock guard in seconds (0: none). When it fires the run says so.
@@ -88,24 +98,40 @@ struct CorrectionBudget {
   /// A progress heartbeat (CorrectionProgress::in_round) every this many
   /// units inside a round (0: none): no long round is silent.
   std::size_t heartbeat = 20'000'000;  // about 2 s
+  /// The cap of the growth: units for the whole run (at most `work` when
+  /// not above it: no growth). Callers scale it with the mesh
+  /// (VsdmOptions::correction_work_per_tet).
+  std::size_t max_work = 0;
+  /// Units granted per extension (0: `work`).
+  std::size_t stretch = 0;
 };
 
 /// Work accounting against a CorrectionBudget, shared by methods 1 and 2:
-/// the caller counts its work and asks spent() between steps.
+/// the caller counts its work and asks spent() between steps, with the
+/// count of non-positive tets it has now (the growth rule above).
 class WorkMeter {
  public:
   explicit WorkMeter(const CorrectionBudget& budget);
-  /// True once `work` reaches the budget or the wall-clock guard fires
-  /// (then stop() says which); otherwise calls `beat` (if any) every
-  /// budget.heartbeat units.
-  bool spent(std::size_t work, const std::function<void()>& beat = {});
+  /// True once `work` reaches the budget (its current stretch spent
+  /// without progress since the stretch began, or the cap reached) or the
+  /// wall-clock guard fires (then stop() says which); otherwise calls
+  /// `beat` (if any) every budget.heartbeat units. `bad`: the non-positive
+  /// tets now (the first call's count is where the first stretch began).
+  bool spent(std::size_t work, std::size_t bad, const std::function<void()>& beat = {});
   const std::optional<CorrectionStop>& stop() const { return stop_; }
   double seconds() const;
+  /// Where the current stretch ends (0: unbounded), and the cap.
+  std::size_t limit() const { return limit_; }
+  std::size_t cap() const { return cap_; }
+  /// Stretches granted beyond the first.
+  std::size_t extensions() const { return extensions_; }
 
  private:
   CorrectionBudget budget_;
   std::chrono::steady_clock::time_point t0_;
   std::size_t checked_at_ = 0, beat_at_ = 0;
+  std::size_t limit_ = 0, cap_ = 0, extensions_ = 0;
+  std::size_t mark_ = SIZE_MAX;  // non-positive tets when the current stretch began (SIZE_MAX: not yet seen)
   std::optional<CorrectionStop> stop_;
 };
 
@@ -165,6 +191,8 @@ struct CorrectionReport {
   std::size_t cached_kernels = 0;    ///< kernel analyses skipped: link unchanged since a failure
   KernelStats kernel;
   std::size_t work = 0;              ///< work units spent (CorrectionBudget)
+  std::size_t budget_extensions = 0; ///< stretches granted beyond the first (CorrectionBudget)
+  std::size_t budget_cap = 0;        ///< the cap the budget could grow to (0: unbounded)
   CorrectionStop stop = CorrectionStop::Done;
   std::vector<StuckCluster> stuck;   ///< what is left, and why
   double seconds = 0.0;

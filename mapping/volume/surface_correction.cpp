@@ -121,8 +121,9 @@ class SurfaceCorrector {
   std::size_t shared() const { return shared_; }
   std::size_t descents() const { return descents_; }
   std::size_t work() const { return work_; }
-  // The non-positive tets now (exact signs of the pass, current).
-  std::size_t bad_now() const { return static_cast<std::size_t>(std::count(bad_.begin(), bad_.end(), 1)); }
+  // The non-positive tets now (exact signs of the pass, current; counted as
+  // they change: the budget asks at every step).
+  std::size_t bad_now() const { return bad_count_; }
 
   bool fixed(std::int32_t v) const { return !opt_.fixed.empty() && opt_.fixed[v] != 0; }
   bool constrained(std::int32_t v) const { return opt_.surface_of[v] >= 0 && !fixed(v); }
@@ -133,6 +134,7 @@ class SurfaceCorrector {
     std::fill(bad_.begin(), bad_.end(), 0);
     for (std::int32_t t : c.negative_ids) bad_[t] = 1;
     for (std::int32_t t : c.zero_ids) bad_[t] = 1;
+    bad_count_ = c.negative_ids.size() + c.zero_ids.size();
   }
 
   // Whether some non-positive tet has a free vertex (method 1 has work).
@@ -208,7 +210,11 @@ class SurfaceCorrector {
   // Moves v to p and updates the signs of its ball (exact).
   void place(std::int32_t v, const Point3& p) {
     mesh_.points[v] = p;
-    for (std::int32_t k : topo_.one_ball(v)) bad_[k] = tet_orientation(mesh_, static_cast<std::size_t>(k)) != Sign::Positive;
+    for (std::int32_t k : topo_.one_ball(v)) {
+      const std::uint8_t b = tet_orientation(mesh_, static_cast<std::size_t>(k)) != Sign::Positive;
+      bad_count_ = bad_count_ - bad_[k] + b;
+      bad_[k] = b;
+    }
     work_ += topo_.one_ball(v).size();
   }
 
@@ -433,6 +439,7 @@ class SurfaceCorrector {
   std::vector<std::size_t> tri_offsets_;                   // per vertex, into tri_refs_
   std::vector<std::pair<std::int32_t, std::int32_t>> tri_refs_;  // (surface, triangle)
   std::vector<std::uint8_t> bad_;                          // per tet: non-positive (exact)
+  std::size_t bad_count_ = 0;                              // of which non-positive
   std::vector<std::uint8_t> movable_;                      // constrained, unfixed, on no other target's surface
   std::size_t shared_ = 0;
   std::size_t descents_ = 0;
@@ -497,18 +504,27 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
   const auto work = [&] { return sc.work() + rep.method1_work + census_work; };
   std::size_t round_moves = 0;
   const auto out_of_budget = [&](std::size_t moves_so_far) {
-    return meter.spent(work(), [&] {
+    return meter.spent(work(), sc.bad_now(), [&] {
       if (opt.progress) opt.progress({rep.rounds, sc.bad_now(), round_moves + moves_so_far, work(), true, false});
     });
   };
 
   Census cur = rep.before;
+  sc.load(cur);  // the budget's first stretch begins at this count
   bool method1_ran = false;
+  std::size_t method1_extensions = 0;  // stretches the method-1 runs granted themselves
   std::int32_t method1_resume = -1;  // untried region seeds of the last method-1 run (its region share spent)
   const auto method1 = [&] {
     m1.region_start = std::max(0, method1_resume);
+    // Method 1 gets what is left of this run's current stretch, and may grow
+    // by the same rule up to what is left of the cap: its progress is this
+    // run's progress (CorrectionBudget).
     m1.budget = opt.budget;
-    if (opt.budget.work > 0) m1.budget.work = opt.budget.work - std::min(opt.budget.work, work());
+    if (opt.budget.work > 0) {
+      m1.budget.work = std::max<std::size_t>(1, meter.limit() - std::min(meter.limit(), work()));
+      m1.budget.max_work = meter.cap() - std::min(meter.cap(), work());
+      m1.budget.stretch = opt.budget.stretch > 0 ? opt.budget.stretch : opt.budget.work;
+    }
     if (opt.budget.seconds > 0) m1.budget.seconds = std::max(1e-3, opt.budget.seconds - meter.seconds());
     m1.progress = [&](const CorrectionProgress& p) {
       if (opt.progress) opt.progress({rep.rounds, p.non_positive, round_moves, work() + p.work, true, true});
@@ -516,6 +532,7 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     const CorrectionReport r1 = correct_inversions(mesh, m1);
     rep.method1_seconds += r1.seconds;
     rep.method1_work += r1.work;
+    method1_extensions += r1.budget_extensions;
     ++rep.method1_runs;
     method1_ran = true;
     method1_resume = r1.region_resume;
@@ -575,6 +592,8 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
   }
   if (meter.stop()) rep.stop = *meter.stop();
   rep.work = work();
+  rep.budget_extensions = meter.extensions() + method1_extensions;
+  rep.budget_cap = meter.cap();
   rep.after = cur;
   if (!rep.after.all_positive()) rep.stuck = sc.stuck(rep.after);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

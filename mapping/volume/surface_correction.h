@@ -159,7 +159,8 @@ struct SurfaceCorrectionOptions {
   /// Called after every round and at every heartbeat (of method 2, and of
   /// the method-1 runs inside the rounds: `method1`).
   std::function<void(const SurfaceCorrectionProgress&)> progress;
-  /// Bounds the whole run, method-1 runs included (each gets what is left).
+  /// Bounds the whole run, method-1 runs included (each gets what is left
+  /// of the current stretch and of the cap, and grows by the same rule).
   /// Work units as in correction.h (a trial costs the tets of its ball).
   CorrectionBudget budget;
   /// When no trial repairs a vertex: step it along its surface so that its
@@ -187,6 +188,8 @@ struct SurfaceCorrectionReport {
   std::size_t method1_moves = 0;      ///< vertex + neighbour + improving + region moves of method 1
   std::size_t work = 0;               ///< work units spent, methods 1 and 2 (CorrectionBudget)
   std::size_t method1_work = 0;       ///< of which in correct_inversions
+  std::size_t budget_extensions = 0;  ///< budget stretches granted beyond the first, method-1 runs' included
+  std::size_t budget_cap = 0;         ///< the cap the budget could grow to (0: unbounded)
   CorrectionStop stop = CorrectionStop::Done;  ///< why the rounds ended (a method-1 run's budget stop included)
   /// What is left: non-positive tets grouped by shared vertices.
   /// free_vertices counts free (unconstrained, unfixed) vertices,

@@ -208,3 +208,103 @@ TEST_CASE("round limits: rounds first, then patience", "[correction]") {
   CHECK(vsdm::round_limit(2, 3, 5, 5) == vsdm::CorrectionStop::Patience);
   CHECK_FALSE(vsdm::round_limit(2, 3, 4, 5).has_value());
 }
+
+TEST_CASE("the work budget grows by a stretch while the count falls, and stops at its cap", "[correction]") {
+  vsdm::CorrectionBudget b;
+  b.work = 100;
+  b.max_work = 350;
+  b.heartbeat = 0;
+  {
+    vsdm::WorkMeter m(b);
+    CHECK_FALSE(m.spent(0, 50));  // the first stretch begins at 50
+    CHECK(m.limit() == 100);
+    CHECK(m.cap() == 350);
+    CHECK_FALSE(m.spent(99, 40));
+    // Spent with fewer tets than at its start: another stretch, from where it is.
+    CHECK_FALSE(m.spent(104, 40));
+    CHECK(m.extensions() == 1);
+    CHECK(m.limit() == 204);
+    // The next stretch ends as it began (40): the run stops.
+    CHECK(m.spent(204, 40));
+    CHECK(m.stop() == vsdm::CorrectionStop::WorkBudget);
+    CHECK(m.extensions() == 1);
+    CHECK(m.spent(0, 0));  // stays stopped
+  }
+  {
+    vsdm::WorkMeter m(b);
+    std::size_t bad = 1000, work = 0;
+    while (!m.spent(work, bad)) {
+      work += 7;
+      --bad;  // always progress: only the cap ends it
+    }
+    CHECK(m.stop() == vsdm::CorrectionStop::WorkBudget);
+    CHECK(m.limit() == 350);
+    CHECK(work >= 350);
+    CHECK(work < 350 + 7);
+    CHECK(m.extensions() == 3);  // 100 -> 200 -> 300 -> 350 (capped)
+  }
+  {
+    // A separate stretch size, and no cap above `work`: no growth at all.
+    b.stretch = 10;
+    vsdm::WorkMeter m(b);
+    CHECK_FALSE(m.spent(0, 5));
+    CHECK_FALSE(m.spent(100, 4));
+    CHECK(m.limit() == 110);
+    b.max_work = 0;
+    vsdm::WorkMeter fixed(b);
+    CHECK_FALSE(fixed.spent(0, 5));
+    CHECK(fixed.spent(100, 0));
+    CHECK(fixed.extensions() == 0);
+  }
+  {
+    // No work bound: never spent, whatever the cap says.
+    vsdm::CorrectionBudget u;
+    u.max_work = 10;
+    vsdm::WorkMeter m(u);
+    CHECK_FALSE(m.spent(1'000'000'000, 5));
+    CHECK(m.limit() == 0);
+  }
+}
+
+TEST_CASE("a growing budget goes further on a deep tangle, never worse, within its cap, the same every time",
+          "[correction]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 10;
+  o.jitter = 1.5;
+  const TetMesh input = vsdm::make_cube_mesh(o);
+  const std::size_t tangled = oracle_non_positive(input);
+  vsdm::CorrectionOptions opt;
+  opt.fixed = boundary_fixed(input);
+  opt.budget.work = 2'000'000;
+  opt.budget.heartbeat = 0;
+  TetMesh fixed_budget = input;
+  const vsdm::CorrectionReport rf = vsdm::correct_inversions(fixed_budget, opt);
+  REQUIRE(rf.stop == vsdm::CorrectionStop::WorkBudget);
+  CHECK(rf.budget_extensions == 0);
+  opt.budget.max_work = 20'000'000;
+  std::size_t last = tangled;
+  bool monotone = true;
+  std::size_t beyond_first = 0;
+  opt.progress = [&](const vsdm::CorrectionProgress& p) {
+    monotone = monotone && p.non_positive <= last;
+    last = p.non_positive;
+    beyond_first += p.work > opt.budget.work;
+  };
+  TetMesh a = input, b = input;
+  const vsdm::CorrectionReport ra = vsdm::correct_inversions(a, opt);
+  CHECK(monotone);
+  CHECK(ra.budget_extensions > 0);
+  CHECK(beyond_first > 0);
+  CHECK(ra.budget_cap == opt.budget.max_work);
+  CHECK(ra.work <= opt.budget.max_work + 400'000);
+  const std::size_t left = oracle_non_positive(a);
+  CHECK(left == ra.after.negative + ra.after.zero);
+  CHECK(left < rf.after.negative + rf.after.zero);
+  for (std::size_t v = 0; v < a.points.size(); ++v)
+    if (opt.fixed[v]) REQUIRE(std::memcmp(&a.points[v], &input.points[v], sizeof(vsdm::Point3)) == 0);
+  opt.progress = nullptr;
+  const vsdm::CorrectionReport rb = vsdm::correct_inversions(b, opt);
+  CHECK(rb.work == ra.work);
+  CHECK(rb.budget_extensions == ra.budget_extensions);
+  CHECK(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(vsdm::Point3)) == 0);
+}
