@@ -12,6 +12,8 @@
 //   - the work stays within the budget plus one step's overshoot
 //     (kStepSlack), a run that stops for the budget has spent it, and a run
 //     that has not spent it does not say so;
+//   - a growing budget (CorrectionBudget::max_work) stays within its cap,
+//     and grows only for a run that brought the count down;
 //   - work, not time, decides: a second run on the same input gives the
 //     same work and the same bits.
 //
@@ -20,8 +22,9 @@
 // boundary constrained to the unit sphere (methods 1 and 2); a deep jitter
 // of every interior vertex (up to 1.5 cells), big moves of single vertices
 // (up to 3 cells; constrained ones re-projected onto the sphere), vertices
-// made fixed, the budget (10^4 to about 4 * 10^6 units) and heartbeat, and
-// method 1's region share and first region seed.
+// made fixed, the budget (10^4 to about 4 * 10^6 units), its growth (none,
+// or a cap of 2 to 8 times it, with stretches of a half to twice it) and
+// heartbeat, and method 1's region share and first region seed.
 // Missing bytes read as 0. VSDM_FUZZ_VERBOSE=1 prints what each input did.
 
 #include <algorithm>
@@ -82,6 +85,7 @@ struct Outcome {
   std::size_t work = 0;
   vsdm::CorrectionStop stop = vsdm::CorrectionStop::Done;
   std::size_t before = 0, after = 0;
+  std::size_t extensions = 0, cap = 0;
 };
 
 }  // namespace
@@ -129,6 +133,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   budget.work = 10'000 + (static_cast<std::size_t>(b.u8()) << 14);  // 1e4 .. 4.2e6
   budget.heartbeat = 1'000 + (static_cast<std::size_t>(b.u8()) << 10);
   budget.seconds = 0;  // work only: the result must not depend on time
+  // The growth: a third of the inputs none (the cap at the budget).
+  const std::uint8_t growth = b.u8();
+  if (growth % 3 != 0) {
+    budget.max_work = budget.work * (2 + growth % 7);
+    budget.stretch = budget.work / 2 * (1 + (growth >> 4) % 4);
+  }
+  const std::size_t cap = std::max(budget.work, budget.max_work);
   // Method 1's region share (a fifth of the inputs unshared) and the seed its
   // first region step starts from.
   const std::uint8_t share_byte = b.u8();
@@ -140,7 +151,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const vsdm::SphereTarget sphere({0, 0, 0}, 1.0);
   const auto run = [&](TetMesh& mesh) {
     Outcome o;
-    Trace trace{bad_before, 0, budget.work};
+    Trace trace{bad_before, 0, cap};
     if (!ball) {
       vsdm::CorrectionOptions opt;
       opt.fixed = fixed;
@@ -156,6 +167,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       o.stop = r.stop;
       o.before = r.before.zero + r.before.negative;
       o.after = r.after.zero + r.after.negative;
+      o.extensions = r.budget_extensions;
+      o.cap = r.budget_cap;
     } else {
       vsdm::SurfaceCorrectionOptions opt;
       opt.surface_of.assign(mesh.points.size(), -1);
@@ -170,6 +183,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       o.stop = r.stop;
       o.before = r.before.zero + r.before.negative;
       o.after = r.after.zero + r.after.negative;
+      o.extensions = r.budget_extensions;
+      o.cap = r.budget_cap;
     }
     o.points = mesh.points;
     return o;
@@ -178,8 +193,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   static const bool verbose = std::getenv("VSDM_FUZZ_VERBOSE") != nullptr;
   if (verbose)
-    std::fprintf(stderr, "%s n=%d: non-positive %zu -> %zu, work %zu of %zu, stop: %s\n", ball ? "ball" : "cube", co.n,
-                 first.before, first.after, first.work, budget.work, vsdm::to_string(first.stop));
+    std::fprintf(stderr, "%s n=%d: non-positive %zu -> %zu, work %zu of %zu (cap %zu, %zu extensions), stop: %s\n",
+                 ball ? "ball" : "cube", co.n, first.before, first.after, first.work, budget.work, cap,
+                 first.extensions, vsdm::to_string(first.stop));
   if (first.before != bad_before) fail("the census before differs from the rational one");
   const std::size_t bad_after = rational_non_positive(m);
   if (first.after != bad_after) fail("the census after differs from the rational one");
@@ -190,8 +206,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (fixed[v] || (!ball && on_boundary[v])) fail("a fixed vertex moved");
     if (ball && on_boundary[v] && !(sphere.distance(m.points[v]) <= 1e-12)) fail("a constrained vertex left the sphere");
   }
-  if (first.work > budget.work + kStepSlack)
-    fail("work " + std::to_string(first.work) + " beyond the budget " + std::to_string(budget.work));
+  if (first.work > cap + kStepSlack)
+    fail("work " + std::to_string(first.work) + " beyond the budget's cap " + std::to_string(cap));
+  if (first.cap != cap) fail("the report's cap " + std::to_string(first.cap) + " is not the budget's");
+  if (first.extensions > 0 && bad_after >= bad_before) fail("the budget grew for a run that brought nothing down");
+  if (first.extensions > 0 && first.work <= budget.work) fail("the budget grew before its first stretch was spent");
   if (first.stop == vsdm::CorrectionStop::WorkBudget && first.work < budget.work)
     fail("stopped for the budget before spending it");
   if (first.stop == vsdm::CorrectionStop::TimeGuard) fail("the wall-clock guard fired with no guard set");
@@ -199,7 +218,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   TetMesh again = input;
   const Outcome second = run(again);
-  if (second.work != first.work || second.stop != first.stop ||
+  if (second.work != first.work || second.stop != first.stop || second.extensions != first.extensions ||
       std::memcmp(second.points.data(), first.points.data(), first.points.size() * sizeof(Point3)) != 0)
     fail("a second run on the same input differs (work " + std::to_string(first.work) + " vs " +
          std::to_string(second.work) + ")");

@@ -428,29 +428,61 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
     std::string text = "round " + std::to_string(p.round) + (p.in_round ? (p.method1 ? " (method 1)" : " (method 2)") : "") +
                        ": " + std::to_string(p.non_positive) + " non-positive";
     if (budget > 0)
-      text += ", work " + fmt(static_cast<double>(p.work) / 1e6, 3) + " M units (" + fmt(budget / 1e6) +
-              " M, growing while the count falls, up to " + fmt(cap / 1e6) + " M)";
+      text += ", work " + fmt(static_cast<double>(p.work) / 1e6, 3) + " M units (stretch " + fmt(budget / 1e6) +
+              " M, cap " + fmt(cap / 1e6) + " M)";
     progress(name, budget > 0 ? std::min(1.0, static_cast<double>(p.work) / cap) * 0.999 : -1, text);
   };
-  const SurfaceCorrectionReport cr = correct_with_surfaces(r_.mapped, topo_, surfaces, so);
-  st.moves = cr.surface_moves + cr.method1_moves;
-  st.notes.push_back(std::to_string(cr.before.zero + cr.before.negative) + " -> " +
-                     std::to_string(cr.after.zero + cr.after.negative) + " non-positive tets in " +
-                     std::to_string(cr.rounds) + " rounds: " + std::to_string(cr.method1_moves) +
-                     " method-1 moves, " + std::to_string(cr.surface_moves) + " surface moves (method 2); work " +
-                     fmt(static_cast<double>(cr.work) / 1e6) + " M units, stopped: " + to_string(cr.stop));
-  if (cr.budget_extensions > 0)
-    st.notes.push_back("the work budget grew " + std::to_string(cr.budget_extensions) + " times (stretches of " +
-                       fmt(budget / 1e6) + " M units, each granted because the last one lowered the count; cap " +
-                       fmt(cap / 1e6) + " M units)");
-  if (cr.stop == CorrectionStop::WorkBudget || cr.stop == CorrectionStop::TimeGuard)
-    st.notes.push_back(std::string(cr.stop == CorrectionStop::WorkBudget ? "the work budget (" : "the wall-clock guard (") +
-                       (cr.stop == CorrectionStop::WorkBudget
-                            ? fmt(static_cast<double>(cr.work) / 1e6) + " M units spent: " +
-                                  (cr.work >= so.budget.max_work ? "the cap" : "a stretch without fewer non-positive tets")
-                            : fmt(so.budget.seconds) + " s") +
-                       ") ran out: the step hands on its best state, " +
-                       std::to_string(cr.after.zero + cr.after.negative) + " non-positive tets");
+  // What one run did, in the stage's notes (`how`: the strategy).
+  const auto describe = [&](const SurfaceCorrectionReport& cr, const SurfaceCorrectionOptions& o, const std::string& how) {
+    const double stretch = static_cast<double>(o.budget.work), top = static_cast<double>(o.budget.max_work);
+    st.moves += cr.surface_moves + cr.method1_moves;
+    st.notes.push_back(how + std::to_string(cr.before.zero + cr.before.negative) + " -> " +
+                       std::to_string(cr.after.zero + cr.after.negative) + " non-positive tets in " +
+                       std::to_string(cr.rounds) + " rounds: " + std::to_string(cr.method1_moves) +
+                       " method-1 moves, " + std::to_string(cr.surface_moves) + " surface moves (method 2); work " +
+                       fmt(static_cast<double>(cr.work) / 1e6) + " M units, stopped: " + to_string(cr.stop));
+    if (cr.budget_extensions > 0)
+      st.notes.push_back("the work budget grew " + std::to_string(cr.budget_extensions) + " times (stretches of " +
+                         fmt(stretch / 1e6) + " M units, each granted because the last one lowered the count; cap " +
+                         fmt(top / 1e6) + " M units)");
+    if (cr.stop == CorrectionStop::WorkBudget || cr.stop == CorrectionStop::TimeGuard)
+      st.notes.push_back(std::string(cr.stop == CorrectionStop::WorkBudget ? "the work budget (" : "the wall-clock guard (") +
+                         (cr.stop == CorrectionStop::WorkBudget
+                              ? fmt(static_cast<double>(cr.work) / 1e6) + " M units spent: " +
+                                    (cr.work >= o.budget.max_work ? "the cap" : "a stretch without fewer non-positive tets")
+                              : fmt(o.budget.seconds) + " s") +
+                         ") ran out: the step hands on its best state, " +
+                         std::to_string(cr.after.zero + cr.after.negative) + " non-positive tets");
+  };
+  const std::vector<Point3> input = r_.mapped.points;
+  SurfaceCorrectionReport cr = correct_with_surfaces(r_.mapped, topo_, surfaces, so);
+  describe(cr, so, "");
+  // Another strategy from the same input when a few tets are left (issue
+  // 12: which path the run takes decides whether a few tets stay; a
+  // 40k-tet phantom certified with each round's method-1 regions unshared,
+  // and is left with 18 with the share that lets a phantom pinched at a
+  // vertex certify): the regions unshared, a fresh budget by the same rule;
+  // the run with fewer non-positive tets is kept (both are monotone, so
+  // neither is worse than the input). Bounded: one more run, only when at
+  // most correction_retry_max_left tets are left.
+  const std::size_t left = cr.after.zero + cr.after.negative;
+  if (left > 0 && left <= opt_.correction_retry_max_left) {
+    const std::vector<Point3> first = r_.mapped.points;
+    r_.mapped.points = input;
+    SurfaceCorrectionOptions ro = so;
+    ro.method1_region_share = 1.0;
+    const SurfaceCorrectionReport rr = correct_with_surfaces(r_.mapped, topo_, surfaces, ro);
+    describe(rr, ro, "again from the step's input, method 1's regions unshared: ");
+    if (rr.after.zero + rr.after.negative < left) {
+      cr = rr;
+      st.moves = rr.surface_moves + rr.method1_moves;
+      st.notes.push_back("kept: the second run (" + std::to_string(rr.after.zero + rr.after.negative) + " left)");
+    } else {
+      r_.mapped.points = first;
+      st.moves -= rr.surface_moves + rr.method1_moves;
+      st.notes.push_back("kept: the first run (" + std::to_string(left) + " left)");
+    }
+  }
   for (const StuckCluster& c : cr.stuck)
     st.notes.push_back("left: " + std::to_string(c.tets.size()) + " tets (first " + std::to_string(c.tets[0]) + "), " +
                        std::to_string(c.free_vertices) + " free vertices, " + std::to_string(c.tets_all_fixed) +

@@ -122,6 +122,12 @@ struct VsdmOptions {
   /// units per tet of the mesh (issue 12: v7 on a 515k-tet head spent
   /// 2e8 units in 3.6 s with the count still falling). 0: no growth.
   std::size_t correction_work_per_tet = 4000;
+  /// When a correction step (v3, a v7 attempt) leaves at least one and at
+  /// most this many non-positive tets, it runs once more from its input
+  /// with another strategy (method 1's regions unshared,
+  /// SurfaceCorrectionOptions::method1_region_share 1) and a budget of its
+  /// own, and keeps the run that leaves fewer (0: never).
+  std::size_t correction_retry_max_left = 500;
   /// Progress: step name ("v1", ...), fraction of the step done (0..1, or
   /// -1 when unknown), a short text.
   std::function<void(const std::string&, double, const std::string&)> progress;

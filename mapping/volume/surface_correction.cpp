@@ -496,6 +496,9 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     m1.fixed[v] = opt.surface_of[v] >= 0 || (!opt.fixed.empty() && opt.fixed[v]);
   m1.max_rounds = opt.method1_max_rounds;
   m1.patience = opt.method1_patience;
+  m1.region_share = opt.method1_region_share;
+  m1.region_rings = opt.method1_region_rings;
+  m1.max_region_vertices = opt.method1_max_region_vertices;
 
   // The budget of the whole run: method 2's own work plus every method-1
   // run's, each of which gets what is left.
@@ -574,18 +577,25 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
     // Correction method 1 on what is left, when the surface moves changed
     // its problem, it has not run yet, or its region step has seeds left
     // untried (a stuck method 1 stays stuck on unchanged positions).
+    bool regions_pending = false;
     if (!cur.all_positive() && !stopped() && (moves > 0 || !method1_ran || method1_resume >= 0) &&
-        sc.method1_has_work(cur))
+        sc.method1_has_work(cur)) {
       changes += method1();
+      regions_pending = method1_resume >= 0;
+    }
     const std::size_t non_positive = cur.total() - cur.positive;
     if (opt.progress) opt.progress({rep.rounds, non_positive, moves, work(), false, false});
+    // A round whose method-1 region step stopped at its share of the budget
+    // with seeds untried is not stagnant: the next round tries them (issue
+    // 12: a 40k-tet phantom stopped for patience with 18 tets left and
+    // regions untried; before the share, one round's regions reached them).
     if (non_positive < best) {
       best = non_positive;
       stagnant = 0;
-    } else if (descents == 0) {
+    } else if (descents == 0 && !regions_pending) {
       ++stagnant;
     }
-    if (changes == 0 && !stopped()) {
+    if (changes == 0 && !regions_pending && !stopped()) {
       rep.stop = CorrectionStop::NoMoves;
       break;
     }

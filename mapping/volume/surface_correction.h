@@ -63,7 +63,9 @@
 // method-2 pass before it moved something: a stuck method 1 stays stuck on
 // unchanged positions), then the exact census. The loop ends when nothing
 // non-positive is left, a round changes nothing, `patience` rounds in a row
-// leave no fewer non-positive tets, or after max_rounds. The count of
+// leave no fewer non-positive tets, or after max_rounds (a round whose
+// method-1 region step stopped at its share of the budget with seeds left
+// counts as neither: the next round goes on with those seeds). The count of
 // non-positive tets never rises (both methods are monotone).
 //
 // Why surface moves come first by default (method1_first = false): the
@@ -149,6 +151,11 @@ struct SurfaceCorrectionOptions {
   /// default: a stuck method 1 is usually waiting for a surface move, and
   /// gets another run after each method-2 pass that moved something.
   std::size_t method1_patience = 1;
+  /// Its region step (CorrectionOptions::region_share, region_rings,
+  /// max_region_vertices).
+  double method1_region_share = 0.25;
+  std::size_t method1_region_rings = 6;
+  std::size_t method1_max_region_vertices = 96;
   /// A trial position must lie within this times target.size() of its
   /// target (binary64 distance).
   double on_target_tolerance = 1e-12;
