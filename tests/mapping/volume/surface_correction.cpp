@@ -679,3 +679,46 @@ TEST_CASE("descent steps along the surface repair what single moves cannot", "[s
   CHECK(left_with < left_without);
   CHECK(descents > 0);
 }
+
+TEST_CASE("a growing budget takes method 2 further within its cap, and says how often it grew", "[surface_correction]") {
+  const vsdm::SphereTarget s({0.3, -0.2, 0.1}, 2.0);
+  BallMesh b = sphere_ball(8, s);
+  jitter_on_sphere(b, s, 0.4, 3);
+  const TetMesh input = b.mesh;
+  const std::size_t tangled = oracle_non_positive(input);
+  REQUIRE(tangled > 50);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(b.mesh);
+  vsdm::SurfaceCorrectionOptions opt;
+  opt.surface_of = b.surface_of;
+  opt.budget.work = 20'000;
+  opt.budget.heartbeat = 0;
+  TetMesh fixed_budget = input;
+  const vsdm::SurfaceCorrectionReport rf = vsdm::correct_with_surfaces(fixed_budget, topo, {{&s, b.boundary}}, opt);
+  REQUIRE(rf.stop == vsdm::CorrectionStop::WorkBudget);
+  CHECK(rf.budget_extensions == 0);
+  CHECK(rf.budget_cap == opt.budget.work);
+  const std::size_t left_fixed = oracle_non_positive(fixed_budget);
+  REQUIRE(left_fixed > 0);
+
+  opt.budget.max_work = 4'000'000;
+  std::size_t last = tangled, beyond_first = 0;
+  bool monotone = true;
+  opt.progress = [&](const vsdm::SurfaceCorrectionProgress& p) {
+    monotone = monotone && p.non_positive <= last;
+    last = p.non_positive;
+    beyond_first += p.work > opt.budget.work;
+  };
+  TetMesh grown = input;
+  const vsdm::SurfaceCorrectionReport rg = vsdm::correct_with_surfaces(grown, topo, {{&s, b.boundary}}, opt);
+  CHECK(monotone);
+  CHECK(rg.budget_extensions > 0);
+  CHECK(beyond_first > 0);
+  CHECK(rg.budget_cap == opt.budget.max_work);
+  CHECK(rg.work <= opt.budget.max_work + 400'000);
+  const std::size_t left = oracle_non_positive(grown);
+  CHECK(left == rg.after.zero + rg.after.negative);
+  CHECK(left < left_fixed);
+  for (std::size_t v = 0; v < grown.points.size(); ++v)
+    if (b.surface_of[v] >= 0) REQUIRE(sphere_distance(s, grown.points[v]) <= 1e-12L * s.radius());
+  CHECK(grown.tets == input.tets);
+}
