@@ -24,7 +24,8 @@
 // (up to 3 cells; constrained ones re-projected onto the sphere), vertices
 // made fixed, the budget (10^4 to about 4 * 10^6 units), its growth (none,
 // or a cap of 2 to 8 times it, with stretches of a half to twice it) and
-// heartbeat, and method 1's region share and first region seed.
+// heartbeat, and method 1's region share (also of the method-1 runs inside
+// method 2) and first region seed.
 // Missing bytes read as 0. VSDM_FUZZ_VERBOSE=1 prints what each input did.
 
 #include <algorithm>
@@ -176,6 +177,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (on_boundary[v]) opt.surface_of[v] = 0;
       opt.fixed = fixed;
       opt.budget = budget;
+      opt.method1_region_share = region_share;
       opt.progress = [&](const vsdm::SurfaceCorrectionProgress& p) { trace.see(p.non_positive, p.work); };
       const vsdm::SurfaceCorrectionReport r =
           vsdm::correct_with_surfaces(mesh, topo, {{&sphere, topo.boundary_triangles()}}, opt);

@@ -29,6 +29,15 @@ std::size_t oracle_non_positive(const TetMesh& m) {
   return n;
 }
 
+// A 10-cell cube with every interior vertex jittered by up to 1.5 cells:
+// far beyond what single moves fix quickly.
+TetMesh deep_tangle() {
+  vsdm::CubeMeshOptions o;
+  o.n = 10;
+  o.jitter = 1.5;
+  return vsdm::make_cube_mesh(o);
+}
+
 }  // namespace
 
 TEST_CASE("a tangled cube is untangled, the boundary stays bit-identical", "[correction]") {
@@ -108,10 +117,7 @@ TEST_CASE("a clean mesh is left alone", "[correction]") {
 }
 
 TEST_CASE("a work budget stops a deep tangle early, never worse, at the same place every time", "[correction]") {
-  vsdm::CubeMeshOptions o;
-  o.n = 10;
-  o.jitter = 1.5;  // far beyond what single moves fix quickly
-  const TetMesh input = vsdm::make_cube_mesh(o);
+  const TetMesh input = deep_tangle();
   const std::size_t tangled = oracle_non_positive(input);
   REQUIRE(tangled > input.tets.size() / 5);
   vsdm::CorrectionOptions opt;
@@ -159,10 +165,7 @@ TEST_CASE("a work budget stops a deep tangle early, never worse, at the same pla
 }
 
 TEST_CASE("a round's region step keeps to its share of the budget and says where to resume", "[correction]") {
-  vsdm::CubeMeshOptions o;
-  o.n = 10;
-  o.jitter = 1.5;
-  const TetMesh input = vsdm::make_cube_mesh(o);
+  const TetMesh input = deep_tangle();
   const std::size_t tangled = oracle_non_positive(input);
   vsdm::CorrectionOptions opt;
   opt.fixed = boundary_fixed(input);
@@ -268,10 +271,7 @@ TEST_CASE("the work budget grows by a stretch while the count falls, and stops a
 
 TEST_CASE("a growing budget goes further on a deep tangle, never worse, within its cap, the same every time",
           "[correction]") {
-  vsdm::CubeMeshOptions o;
-  o.n = 10;
-  o.jitter = 1.5;
-  const TetMesh input = vsdm::make_cube_mesh(o);
+  const TetMesh input = deep_tangle();
   const std::size_t tangled = oracle_non_positive(input);
   vsdm::CorrectionOptions opt;
   opt.fixed = boundary_fixed(input);
