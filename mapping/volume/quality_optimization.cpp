@@ -147,16 +147,56 @@ class Optimizer {
   // spends its moves on tets far over the threshold, which count once.)
   static double over_threshold(double x) { return 1.0 / (1.0 + std::exp(-8.0 * (x - 1.0))); }
 
-  double ball_distortion(std::int32_t v) const {
-    const double angle_unit = 0.3 * 3.14159265358979323846 / 3, vol_unit = 0.3 / static_cast<double>(m_.tets.size());
-    double e = 0;
+  // What ball_distortion needs that v's trials do not change, per tet of
+  // v's ball (in one_ball order): the model's face angles, and the angle
+  // error term of the face opposite v (v's moves leave that face alone).
+  struct DistortionCache {
+    struct TetTerms {
+      double model[4][3];
+      double opposite_err;
+      int at;  // v's local index: kFaceOpposite[at] is the face opposite v
+    };
+    std::vector<TetTerms> tets;
+  };
+
+  void cache_distortion(std::int32_t v, DistortionCache& c) const {
+    c.tets.clear();
     for (const std::int32_t t : topo_.one_ball(v)) {
       const Tet& k = m_.tets[t];
-      double err = 0;
+      DistortionCache::TetTerms x;
+      x.at = 0;
+      while (k[x.at] != v) ++x.at;
       for (int f = 0; f < 4; ++f) {
         const int* q = kFaceOpposite[f];
-        double a[3], b[3];
-        fast_angles(model_.points[k[q[0]]], model_.points[k[q[1]]], model_.points[k[q[2]]], a);
+        fast_angles(model_.points[k[q[0]]], model_.points[k[q[1]]], model_.points[k[q[2]]], x.model[f]);
+      }
+      const int* q = kFaceOpposite[x.at];
+      double b[3];
+      fast_angles(m_.points[k[q[0]]], m_.points[k[q[1]]], m_.points[k[q[2]]], b);
+      const double* a = x.model[x.at];
+      x.opposite_err = std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]) + std::fabs(b[2] - a[2]);
+      c.tets.push_back(x);
+    }
+  }
+
+  // With the cache of v's ball (cache_distortion at any position of v):
+  // the same bits as computing every face anew, at 3/8 of the atan2.
+  double ball_distortion(std::int32_t v, const DistortionCache& c) const {
+    const double angle_unit = 0.3 * 3.14159265358979323846 / 3, vol_unit = 0.3 / static_cast<double>(m_.tets.size());
+    double e = 0;
+    std::size_t i = 0;
+    for (const std::int32_t t : topo_.one_ball(v)) {
+      const Tet& k = m_.tets[t];
+      const DistortionCache::TetTerms& x = c.tets[i++];
+      double err = 0;
+      for (int f = 0; f < 4; ++f) {
+        if (f == x.at) {
+          err += x.opposite_err;
+          continue;
+        }
+        const int* q = kFaceOpposite[f];
+        const double* a = x.model[f];
+        double b[3];
         fast_angles(m_.points[k[q[0]]], m_.points[k[q[1]]], m_.points[k[q[2]]], b);
         err += std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]) + std::fabs(b[2] - a[2]);
       }
@@ -351,7 +391,8 @@ class Optimizer {
     const Point3 x = m_.points[v];
     const std::int32_t s = opt_.surface_of[v];
     const TargetSurface* target = s >= 0 ? surfaces_[s].target : nullptr;
-    const double e0 = ball_distortion(v);
+    cache_distortion(v, dcache_);
+    const double e0 = ball_distortion(v, dcache_);
     cands_.clear();
     for (const Point3& p : pts_) {
       if (!finite(p) || p == x) continue;
@@ -360,12 +401,12 @@ class Optimizer {
       double e = 0;
       if (polish) {
         ball_scores_in_order(v, try_);
-        ok = keeps_scores(cur_in_order_, try_) && (e = ball_distortion(v)) < e0 * (1 - 1e-9);
+        ok = keeps_scores(cur_in_order_, try_) && (e = ball_distortion(v, dcache_)) < e0 * (1 - 1e-9);
       } else {
         ball_scores(v, try_);
         const int c = compare(try_, cur_);
         raises = c > 0;
-        e = c >= 0 ? ball_distortion(v) : 0.0;
+        e = c >= 0 ? ball_distortion(v, dcache_) : 0.0;
         ok = c > 0 || (c == 0 && e < e0 * (1 - 1e-9));
       }
       if (ok && target && !(target->distance(p) <= opt_.on_target_tolerance * target->size())) {
@@ -491,6 +532,7 @@ class Optimizer {
   std::vector<double> cur_, try_, cur_in_order_;
   std::vector<Point3> pts_;
   std::vector<Candidate> cands_;
+  DistortionCache dcache_;
 };
 
 void check_input(const TetMesh& mesh, const TetMesh& model, const MeshTopology& topo,
