@@ -672,6 +672,7 @@ void Pipeline::v9() {
   QualityOptimizationOptions qo;
   qo.goal = opt_.quality_goal;
   qo.max_passes = opt_.quality_passes;
+  qo.threads = r_.threads;
   qo.min_r_angle = r_.table.after_v8.r_angle;
   qo.min_r_vol = r_.table.after_v8.r_vol;
   qo.surface_of.assign(r_.mapped.points.size(), -1);
@@ -762,7 +763,7 @@ VsdmResult Pipeline::run() {
   r_.table.final_figures = r_.table.after_v8;
   if (opt_.quality_passes > 0 && r_.stages.back().census.all_positive()) {
     v9();
-    r_.table.final_figures = volume_distortion(aligned_, r_.mapped);
+    r_.table.final_figures = volume_distortion(aligned_, r_.mapped, r_.threads);
   }
   table();
   r_.all_positive = r_.stages.back().census.all_positive();

@@ -11,6 +11,7 @@
 #include "mapping/volume/quality_optimization.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -21,6 +22,8 @@
 #include "kernel/exact/orientation.h"
 #include "kernel/link/kernel_polytope.h"
 #include "kernel/link/link_kernel.h"
+#include "kernel/mesh/vertex_colouring.h"
+#include "kernel/parallel/thread_pool.h"
 #include "mapping/metrics/surface_distortion.h"
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/metrics/volume_distortion.h"
@@ -42,8 +45,8 @@ bool finite(const Point3& p) { return std::isfinite(p[0]) && std::isfinite(p[1])
 class Optimizer {
  public:
   Optimizer(TetMesh& mesh, const TetMesh& model, const MeshTopology& topo, const std::vector<ConstrainedSurface>& s,
-            const QualityOptimizationOptions& opt)
-      : m_(mesh), model_(model), topo_(topo), surfaces_(s), opt_(opt), movable_(mesh.points.size(), 0),
+            const QualityOptimizationOptions& opt, ThreadPool& pool)
+      : m_(mesh), model_(model), topo_(topo), surfaces_(s), opt_(opt), pool_(pool), movable_(mesh.points.size(), 0),
         moved_(mesh.points.size(), 0) {
     const std::size_t nt = model.tets.size();
     share0_.resize(nt);
@@ -86,11 +89,30 @@ class Optimizer {
     refresh_totals();
   }
 
+  struct Candidate {
+    Point3 p;
+    double front;       // its ball's smallest capped score
+    double distortion;  // ball_distortion there
+    bool raises;        // leximin above the current ball's
+  };
+  struct DistortionCache;
+  // A visit's working memory: one per chunk of a colour class, so that
+  // concurrent visits share nothing but the mesh (each its own star).
+  struct Scratch;
+  // A visit's counts, added up per chunk (integers: any order, the same sums).
+  struct VisitCounts {
+    std::size_t free_moves = 0, surface_moves = 0, refused_sign = 0, refused_fold = 0, refused_off_target = 0;
+  };
+
   // The mapped totals that the shares divide by, held fixed within a pass
   // (a move changes them by one ball's worth).
+  // The sums in blocks, added in block order: the same bits for any number
+  // of threads.
   void refresh_totals() {
-    double w = 0;
-    for (const Tet& k : m_.tets) w += signed_volume_approx(m_.points[k[0]], m_.points[k[1]], m_.points[k[2]], m_.points[k[3]]);
+    const double w = ordered_sum(pool_, m_.tets.size(), [&](std::size_t t) {
+      const Tet& k = m_.tets[t];
+      return signed_volume_approx(m_.points[k[0]], m_.points[k[1]], m_.points[k[2]], m_.points[k[3]]);
+    });
     inv_w1_ = 1.0 / w;
     inv_s1_.clear();
     for (const ConstrainedSurface& s : surfaces_) inv_s1_.push_back(1.0 / total_area(face_shapes(m_.points, s.triangles)));
@@ -157,6 +179,12 @@ class Optimizer {
       int at;  // v's local index: kFaceOpposite[at] is the face opposite v
     };
     std::vector<TetTerms> tets;
+  };
+  struct Scratch {
+    std::vector<double> cur, trial, cur_in_order;
+    std::vector<Point3> pts;
+    std::vector<Candidate> cands;
+    DistortionCache distortion;
   };
 
   void cache_distortion(std::int32_t v, DistortionCache& c) const {
@@ -375,7 +403,6 @@ class Optimizer {
       }
   }
 
-  // One visit of v: the best accepted trial, if it beats the current ball.
   // One visit of v. Among the trials that pass the exact rules, the ones
   // that raise the ball's capped scores (leximin) come first: of those that
   // gain at least half of the best gain of the smallest score, the one that
@@ -383,87 +410,113 @@ class Optimizer {
   // v even when its ball is at the goal) the trial that only lowers that
   // distortion, if any. Returns 2 for a raise, 1 for a distortion move, 0
   // for none.
-  int visit(std::int32_t v, bool polish, QualityOptimizationReport& rep) {
-    ball_scores(v, cur_);
-    if (cur_.empty() || (!polish && cur_.front() >= opt_.goal)) return 0;
-    if (polish) ball_scores_in_order(v, cur_in_order_);
-    trials(v, polish, pts_);
+  int visit(std::int32_t v, bool polish, Scratch& w, VisitCounts& count) {
+    ball_scores(v, w.cur);
+    if (w.cur.empty() || (!polish && w.cur.front() >= opt_.goal)) return 0;
+    if (polish) ball_scores_in_order(v, w.cur_in_order);
+    trials(v, polish, w.pts);
     const Point3 x = m_.points[v];
     const std::int32_t s = opt_.surface_of[v];
     const TargetSurface* target = s >= 0 ? surfaces_[s].target : nullptr;
-    cache_distortion(v, dcache_);
-    const double e0 = ball_distortion(v, dcache_);
-    cands_.clear();
-    for (const Point3& p : pts_) {
+    cache_distortion(v, w.distortion);
+    const double e0 = ball_distortion(v, w.distortion);
+    w.cands.clear();
+    for (const Point3& p : w.pts) {
       if (!finite(p) || p == x) continue;
       m_.points[v] = p;
       bool ok = false, raises = false;
       double e = 0;
       if (polish) {
-        ball_scores_in_order(v, try_);
-        ok = keeps_scores(cur_in_order_, try_) && (e = ball_distortion(v, dcache_)) < e0 * (1 - 1e-9);
+        ball_scores_in_order(v, w.trial);
+        ok = keeps_scores(w.cur_in_order, w.trial) && (e = ball_distortion(v, w.distortion)) < e0 * (1 - 1e-9);
       } else {
-        ball_scores(v, try_);
-        const int c = compare(try_, cur_);
+        ball_scores(v, w.trial);
+        const int c = compare(w.trial, w.cur);
         raises = c > 0;
-        e = c >= 0 ? ball_distortion(v, dcache_) : 0.0;
+        e = c >= 0 ? ball_distortion(v, w.distortion) : 0.0;
         ok = c > 0 || (c == 0 && e < e0 * (1 - 1e-9));
       }
       if (ok && target && !(target->distance(p) <= opt_.on_target_tolerance * target->size())) {
-        ++rep.refused_off_target;
+        ++count.refused_off_target;
         ok = false;
       }
       if (ok && !ball_positive(v)) {
-        ++rep.refused_sign;
+        ++count.refused_sign;
         ok = false;
       }
       if (ok && target && !surface_positive(v)) {
-        ++rep.refused_fold;
+        ++count.refused_fold;
         ok = false;
       }
       if (ok) {
-        if (polish) ball_scores(v, try_);
-        cands_.push_back({p, try_.front(), e, raises});
+        if (polish) ball_scores(v, w.trial);
+        w.cands.push_back({p, w.trial.front(), e, raises});
       }
       m_.points[v] = x;
     }
     double best_front = -INFINITY;
     bool raise = false;
-    for (const Candidate& c : cands_)
+    for (const Candidate& c : w.cands)
       if (c.raises) {
         raise = true;
         best_front = std::max(best_front, c.front);
       }
-    const double need = raise ? cur_.front() + 0.5 * (best_front - cur_.front()) : -INFINITY;
+    const double need = raise ? w.cur.front() + 0.5 * (best_front - w.cur.front()) : -INFINITY;
     const Candidate* pick = nullptr;
-    for (const Candidate& c : cands_)
+    for (const Candidate& c : w.cands)
       if (c.raises == raise && c.front >= need - 1e-9 * std::fabs(need) && (!pick || c.distortion < pick->distortion))
         pick = &c;
     if (!pick) return 0;
     m_.points[v] = pick->p;
     moved_[v] = 1;
-    ++(s >= 0 ? rep.surface_moves : rep.free_moves);
+    ++(s >= 0 ? count.surface_moves : count.free_moves);
     return raise ? 2 : 1;
   }
 
-  QualityScores scores(std::vector<std::uint8_t>* below_floor = nullptr) const {
+  // The scores of every element, kept for work() (which runs with no move
+  // since): the tets in blocks on the pool, each block's minimum and counts
+  // combined in block order (the same figures for any number of threads).
+  QualityScores scores(std::vector<std::uint8_t>* below_floor = nullptr) {
+    const std::size_t nt = m_.tets.size(), block = 4096;
+    tet_scores_.resize(nt);
+    struct Part {
+      double min = INFINITY;
+      std::int32_t worst = -1;
+      std::size_t below_floor = 0, below_goal = 0;
+    };
+    std::vector<Part> parts(ThreadPool::chunk_count(nt, block));
+    pool_.for_chunks(nt, block, [&](std::size_t begin, std::size_t end) {
+      Part& p = parts[begin / block];
+      for (std::size_t t = begin; t < end; ++t) {
+        const double s = tet_score(static_cast<std::int32_t>(t));
+        tet_scores_[t] = s;
+        if (s < p.min) p.min = s, p.worst = static_cast<std::int32_t>(t);
+        p.below_floor += s < 1;
+        p.below_goal += s < opt_.goal;
+      }
+    });
     QualityScores q;
     q.min_tet_score = q.min_triangle_score = INFINITY;
-    if (below_floor) below_floor->assign(m_.tets.size(), 0);
-    for (std::size_t t = 0; t < m_.tets.size(); ++t) {
-      const double s = tet_score(static_cast<std::int32_t>(t));
-      if (s < q.min_tet_score) q.min_tet_score = s, q.worst_tet = static_cast<std::int32_t>(t);
-      q.tets_below_floor += s < 1;
-      q.tets_below_goal += s < opt_.goal;
-      if (below_floor && s < 1) (*below_floor)[t] = 1;
+    for (const Part& p : parts) {
+      if (p.min < q.min_tet_score) q.min_tet_score = p.min, q.worst_tet = p.worst;
+      q.tets_below_floor += p.below_floor;
+      q.tets_below_goal += p.below_goal;
     }
-    for (std::size_t si = 0; si < surfaces_.size(); ++si)
+    if (below_floor) {
+      below_floor->assign(nt, 0);
+      for (std::size_t t = 0; t < nt; ++t) (*below_floor)[t] = tet_scores_[t] < 1;
+    }
+    triangle_scores_.resize(surfaces_.size());
+    for (std::size_t si = 0; si < surfaces_.size(); ++si) {
+      triangle_scores_[si].resize(surfaces_[si].triangles.size());
       for (std::size_t f = 0; f < surfaces_[si].triangles.size(); ++f) {
         const double s = triangle_score(static_cast<std::int32_t>(si), static_cast<std::int32_t>(f));
+        triangle_scores_[si][f] = s;
         q.min_triangle_score = std::min(q.min_triangle_score, s);
         q.triangles_below_floor += s < 1;
         q.triangles_below_goal += s < opt_.goal;
       }
+    }
     return q;
   }
 
@@ -482,25 +535,28 @@ class Optimizer {
     return out;
   }
 
-  // The movable vertices of the elements below the goal, worst ball first.
+  // The movable vertices of the elements below the goal, worst ball first,
+  // by the scores of the last scores() (no move since).
   std::vector<std::int32_t> work() const {
     std::vector<std::uint8_t> in(m_.points.size(), 0);
-    for (std::size_t t = 0; t < m_.tets.size(); ++t) {
-      if (tet_score(static_cast<std::int32_t>(t)) < opt_.goal)
+    for (std::size_t t = 0; t < m_.tets.size(); ++t)
+      if (tet_scores_[t] < opt_.goal)
         for (const std::int32_t v : m_.tets[t]) in[v] = movable_[v];
-    }
     for (std::size_t si = 0; si < surfaces_.size(); ++si)
       for (std::size_t f = 0; f < surfaces_[si].triangles.size(); ++f)
-        if (triangle_score(static_cast<std::int32_t>(si), static_cast<std::int32_t>(f)) < opt_.goal)
+        if (triangle_scores_[si][f] < opt_.goal)
           for (const std::int32_t v : surfaces_[si].triangles[f]) in[v] = movable_[v];
     // Free vertices first (their moves disturb no surface map), then the
-    // constrained ones; each group worst ball first.
+    // constrained ones; each group worst ball first (the smallest capped
+    // score of its ball).
     std::vector<std::tuple<bool, double, std::int32_t>> order;
-    std::vector<double> b;
     for (std::size_t v = 0; v < in.size(); ++v)
       if (in[v]) {
-        ball_scores(static_cast<std::int32_t>(v), b);
-        order.emplace_back(opt_.surface_of[v] >= 0, b.empty() ? opt_.goal : b.front(), static_cast<std::int32_t>(v));
+        double front = opt_.goal;
+        for (const std::int32_t t : topo_.one_ball(static_cast<std::int32_t>(v))) front = std::min(front, tet_scores_[t]);
+        for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r)
+          front = std::min(front, triangle_scores_[tri_refs_[r].first][tri_refs_[r].second]);
+        order.emplace_back(opt_.surface_of[v] >= 0, front, static_cast<std::int32_t>(v));
       }
     std::sort(order.begin(), order.end());
     std::vector<std::int32_t> out;
@@ -514,6 +570,7 @@ class Optimizer {
   const MeshTopology& topo_;
   const std::vector<ConstrainedSurface>& surfaces_;
   const QualityOptimizationOptions& opt_;
+  ThreadPool& pool_;
   std::vector<double> share0_, eta0_;                     // per tet: model volume share, mean ratio
   std::vector<std::vector<FaceShape>> shape0_;            // per surface, per triangle: model angles, area share
   std::vector<Point3> centres_;
@@ -523,16 +580,8 @@ class Optimizer {
   std::vector<std::uint8_t> moved_;                       // moved by this stage
   double inv_w1_ = 1;
   std::vector<double> inv_s1_;
-  struct Candidate {
-    Point3 p;
-    double front;       // its ball's smallest capped score
-    double distortion;  // ball_distortion there
-    bool raises;        // leximin above the current ball's
-  };
-  std::vector<double> cur_, try_, cur_in_order_;
-  std::vector<Point3> pts_;
-  std::vector<Candidate> cands_;
-  DistortionCache dcache_;
+  std::vector<double> tet_scores_;                        // of the last scores()
+  std::vector<std::vector<double>> triangle_scores_;      // per surface, per triangle: likewise
 };
 
 void check_input(const TetMesh& mesh, const TetMesh& model, const MeshTopology& topo,
@@ -581,7 +630,8 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
                                            const QualityOptimizationOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   check_input(mesh, model, topo, surfaces, opt);
-  Optimizer o(mesh, model, topo, surfaces, opt);
+  ThreadPool pool(opt.threads);
+  Optimizer o(mesh, model, topo, surfaces, opt, pool);
   QualityOptimizationReport rep;
   std::vector<std::uint8_t> below_before;
   rep.before = o.scores(&below_before);
@@ -599,16 +649,46 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
                   last.tets_below_goal + last.triangles_below_goal, std::min(last.min_tet_score, last.min_triangle_score),
                   polish, done});
   };
-  // One visit within the budget; false when the budget ran out.
-  const auto visit = [&](std::int32_t v, bool polish, std::size_t pass, std::size_t& moves) {
-    if (rep.visits == opt.max_visits) {
-      rep.budget_exhausted = true;
-      return false;
+  // The vertices of `order` visited colour by colour (first-fit in that
+  // order, so the early vertices take the early colours), the vertices of a
+  // colour concurrently: no two of them share a tet, so each visit reads
+  // and writes only its own star and the result is that of visiting them
+  // one after the other, whatever the number of threads. Within the budget:
+  // false when it ran out (a colour is then cut after its first vertices).
+  const auto visit_colours = [&](const VertexColouring& colouring, bool polish, std::size_t pass, std::size_t& moves) {
+    for (std::size_t c = 0; c < colouring.colours(); ++c) {
+      const IdRange vs = colouring.colour(c);
+      const std::size_t n = std::min(vs.size(), opt.max_visits - rep.visits);
+      std::atomic<std::size_t> free_moves{0}, surface_moves{0}, refused_sign{0}, refused_fold{0}, refused_off{0}, counted{0};
+      pool.for_chunks(n, 8, [&](std::size_t begin, std::size_t end) {
+        Optimizer::Scratch w;
+        Optimizer::VisitCounts k;
+        std::size_t m = 0;
+        for (std::size_t i = begin; i < end; ++i) {
+          const int r = o.visit(vs.begin()[i], polish, w, k);
+          m += polish ? r > 0 : r == 2;
+        }
+        free_moves += k.free_moves;
+        surface_moves += k.surface_moves;
+        refused_sign += k.refused_sign;
+        refused_fold += k.refused_fold;
+        refused_off += k.refused_off_target;
+        counted += m;
+      });
+      rep.free_moves += free_moves;
+      rep.surface_moves += surface_moves;
+      rep.refused_sign += refused_sign;
+      rep.refused_fold += refused_fold;
+      rep.refused_off_target += refused_off;
+      moves += counted;
+      const std::size_t ticks = rep.visits / 4096;
+      rep.visits += n;
+      if (n < vs.size()) {
+        rep.budget_exhausted = true;
+        return false;
+      }
+      if (rep.visits / 4096 > ticks) tick(pass, moves, polish, false);
     }
-    ++rep.visits;
-    const int r = o.visit(v, polish, rep);
-    moves += polish ? r > 0 : r == 2;
-    if (rep.visits % 4096 == 0) tick(pass, moves, polish, false);
     return true;
   };
   while (!rep.converged && !rep.budget_exhausted) {
@@ -620,8 +700,13 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     o.refresh_totals();
     const double smallest = std::min(last.min_tet_score, last.min_triangle_score);
     std::size_t moves = 0;
-    for (const std::int32_t v : o.work())
-      if (!visit(v, false, rep.passes, moves)) break;
+    // The free vertices, then the constrained ones (work's order), each
+    // group coloured on its own so that the free ones still go first.
+    const std::vector<std::int32_t> order = o.work();
+    const auto split = std::find_if(order.begin(), order.end(), [&](std::int32_t v) { return opt.surface_of[v] >= 0; });
+    for (const std::vector<std::int32_t>& group : {std::vector<std::int32_t>(order.begin(), split),
+                                                   std::vector<std::int32_t>(split, order.end())})
+      if (!visit_colours(colour_vertices(mesh, topo, group), false, rep.passes, moves)) break;
     tick(rep.passes, moves, false, true);
     const bool above_floors = last.tets_below_floor == 0 && last.triangles_below_floor == 0;
     // A score before the pass at or below zero (binary64, on a crushed tet)
@@ -634,10 +719,10 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
   // Polish: where v9 moved, lower the distortion without lowering a capped
   // score, for polish_sweeps sweeps and then while Table 1's figures are
   // below the targets (up to max_polish_sweeps).
-  const std::vector<std::int32_t> region = o.moved_region();
+  const VertexColouring region = colour_vertices(mesh, topo, o.moved_region());
   const auto below_targets = [&] {
     if (!(opt.min_r_angle > 0) && !(opt.min_r_vol > 0)) return false;
-    const VolumeDistortion d = volume_distortion(model, mesh);
+    const VolumeDistortion d = volume_distortion(model, mesh, pool.size());
     rep.r_angle = d.r_angle;
     rep.r_vol = d.r_vol;
     return d.r_angle < opt.min_r_angle || d.r_vol < opt.min_r_vol;
@@ -647,8 +732,7 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !low)) break;
     o.refresh_totals();
     std::size_t moves = 0;
-    for (const std::int32_t v : region)
-      if (!visit(v, true, rep.passes + sweep + 1, moves)) break;
+    visit_colours(region, true, rep.passes + sweep + 1, moves);
     rep.polish_moves += moves;
     ++rep.polish_sweeps;
     low = below_targets();

@@ -52,6 +52,12 @@
 // IMS vertices stay on their targets. Fixed vertices and vertices on the
 // surfaces of two targets never move. Connectivity never changes.
 //
+// Order: a pass colours its free vertices, then its constrained ones, first-
+// fit in the worst-first order (no two vertices of a colour share a tet),
+// and visits the colours in turn, the vertices of a colour concurrently; a
+// polish sweep likewise. Each visit reads and writes only its own star, so
+// the result does not depend on the number of threads.
+//
 // Work budget: at most max_passes passes and max_visits vertex visits; the
 // stage reports when the budget ran out, and always hands on a valid state
 // (every accepted move is complete).
@@ -98,6 +104,10 @@ struct QualityOptimizationOptions {
   double min_r_angle = 0, min_r_vol = 0;
   std::size_t max_visits = 2000000;  ///< vertex visits in all (the work budget)
   double on_target_tolerance = 1e-12;  ///< times target.size()
+  /// Threads (0: every core). The passes and sweeps move the vertices of
+  /// one colour of a vertex colouring (kernel/mesh/vertex_colouring.h) at
+  /// a time, concurrently: the result is the same bits for any number.
+  unsigned threads = 1;
   struct Progress {
     std::size_t pass = 0, visits = 0, moves = 0;  ///< moves: in this pass so far
     /// Elements (tets and triangles) below the floors and the goal, and the

@@ -136,6 +136,12 @@ TEST_CASE("vsdm map with one inner structure gives the same bytes at 1 2 and 4 t
   CHECK(a.status == 0);
   check_map_file(d / "p.mesh", d / "a.mesh");
   const std::string bytes = vsdm::read_file(d / "a.mesh");
+  // v9 ran and moved vertices (its colours are among what must not depend
+  // on the threads).
+  std::smatch v9;
+  const std::string report = vsdm::read_file(d / "a.json");
+  REQUIRE(std::regex_search(report, v9, std::regex("\"name\": \"v9\"[^{]*\"moves\": ([0-9]+)")));
+  CHECK(std::stoul(v9[1]) > 0);
   for (const int threads : {1, 2, 4}) {
     const std::string out = d / ("t" + std::to_string(threads) + ".mesh");
     const std::string rep = d / ("t" + std::to_string(threads) + ".json");

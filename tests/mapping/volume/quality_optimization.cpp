@@ -165,6 +165,43 @@ TEST_CASE("v9: fixed vertices stay bit-identical, the budget is kept, and the sm
   CHECK(min_tet_score(c.model.mesh, m) >= before);
 }
 
+TEST_CASE("v9 gives the same bits at 1, 2 and 4 threads, and at each keeps every tet positive",
+          "[quality_optimization]") {
+  // The colours of a pass and of a polish sweep move concurrently; a visit
+  // that read a neighbour moved at the same time would show here as
+  // different bits (or, with a torn position, a tet the oracle refuses).
+  const vsdm::SphereTarget s({0.1, 0.2, -0.1}, 1.5);
+  Crushed c = crushed_ball(s, 6, 5);
+  std::vector<vsdm::ConstrainedSurface> surfaces{{&s, c.model.boundary}};
+  vsdm::QualityOptimizationOptions o;
+  o.surface_of = c.model.surface_of;
+  std::vector<TetMesh> out;
+  std::vector<vsdm::QualityOptimizationReport> reps;
+  for (const unsigned threads : {1u, 2u, 4u}) {
+    o.threads = threads;
+    TetMesh m = c.mapped.mesh;
+    reps.push_back(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o));
+    for (const vsdm::Tet& k : m.tets)
+      CHECK(vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) ==
+            vsdm::Sign::Positive);
+    CHECK(folded(m.points, c.model.boundary, s.centre()) == 0);
+    out.push_back(std::move(m));
+  }
+  // Both kinds of sweep ran and moved vertices, free and constrained.
+  CHECK(reps[0].free_moves > 0);
+  CHECK(reps[0].surface_moves > 0);
+  CHECK(reps[0].polish_moves > 0);
+  for (std::size_t i = 1; i < out.size(); ++i) {
+    INFO("threads " << (1u << i));
+    REQUIRE(out[i].points.size() == out[0].points.size());
+    CHECK(std::memcmp(out[i].points.data(), out[0].points.data(), out[0].points.size() * sizeof(Point3)) == 0);
+    CHECK(reps[i].visits == reps[0].visits);
+    CHECK(reps[i].free_moves == reps[0].free_moves);
+    CHECK(reps[i].polish_moves == reps[0].polish_moves);
+    CHECK(reps[i].after.min_tet_score == reps[0].after.min_tet_score);
+  }
+}
+
 TEST_CASE("v9 stops early only above the floors, when a pass gains less than min_gain", "[quality_optimization]") {
   const vsdm::SphereTarget s({0, 0, 0}, 1.0);
   Crushed c = crushed_ball(s, 6, 2);
