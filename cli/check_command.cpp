@@ -41,7 +41,7 @@ void quality_section(const TetMesh& mesh, const CheckOptions& opt, std::string& 
   text += "  quality    (figures, not part of the certificate; docs/quality.md)\n";
   j.key("quality");
   if (opt.model_path.empty()) {
-    const MeshQuality q = mesh_quality(mesh);
+    const MeshQuality q = mesh_quality(mesh, 10, opt.threads);
     text += mesh_quality_text(q, opt.max_ids);
     write_mesh_quality_json(j, q, opt.max_ids);
     ms = ms_since(t0);
@@ -68,7 +68,7 @@ void quality_section(const TetMesh& mesh, const CheckOptions& opt, std::string& 
     surfaces.push_back({"IMS " + labels_text(labels), label_set_surface(mesh, topo, labels)});
   MapQuality q;
   try {
-    q = map_quality(model, mesh, surfaces);
+    q = map_quality(model, mesh, surfaces, {}, 10, opt.threads);
   } catch (const std::invalid_argument& e) {
     text += "  ERROR      --model: " + std::string(e.what()) + "\n";
     j.begin_object().key("error").value(e.what()).end_object();

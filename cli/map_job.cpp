@@ -82,7 +82,7 @@ void certify_map(const TetMesh& model, const TetMesh& mapped, const VsdmResult& 
   std::vector<SurfaceInput> surfaces{{"OMS", topo.boundary_triangles()}};
   for (std::size_t k = 0; k < structures.size(); ++k)
     surfaces.push_back({"IMS " + std::to_string(k + 1), structures[k].triangles});
-  if (run.same_connectivity) run.quality = map_quality(model, mapped, surfaces, QualityFloors{}, 10);
+  if (run.same_connectivity) run.quality = map_quality(model, mapped, surfaces, QualityFloors{}, 10, result.threads);
 }
 
 }  // namespace vsdm::cli

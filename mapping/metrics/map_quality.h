@@ -29,8 +29,10 @@ struct MeshQuality {
   Float32Census float32;           ///< exact census of the float32-rounded mesh
 };
 
-/// worst: how many of the worst tets each summary lists.
-MeshQuality mesh_quality(const TetMesh& mesh, std::size_t worst = 10);
+/// worst: how many of the worst tets each summary lists. threads: the
+/// figures are computed as independent jobs on that many threads (0: every
+/// core), with the same result for any number.
+MeshQuality mesh_quality(const TetMesh& mesh, std::size_t worst = 10, unsigned threads = 1);
 
 /// One surface of a map: the OMS, or an IMS.
 struct SurfaceInput {
@@ -69,7 +71,8 @@ struct MapQuality {
 };
 
 /// model and mapped must have the same tets (std::invalid_argument).
+/// threads as for mesh_quality.
 MapQuality map_quality(const TetMesh& model, const TetMesh& mapped, const std::vector<SurfaceInput>& surfaces,
-                       const QualityFloors& floors = {}, std::size_t worst = 10);
+                       const QualityFloors& floors = {}, std::size_t worst = 10, unsigned threads = 1);
 
 }  // namespace vsdm

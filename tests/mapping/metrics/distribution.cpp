@@ -1,6 +1,7 @@
 // mapping/metrics/distribution.h: summaries against hand-counted values.
 #include "mapping/metrics/distribution.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -49,4 +50,42 @@ TEST_CASE("summarize: empty input, NaN refused, standard edges", "[distribution]
   REQUIRE(d.size() == 4);
   CHECK(d[0] == Approx(0.01));
   CHECK(d[3] == Approx(10));
+}
+
+TEST_CASE("summarize agrees with a sort of the ids by (value, id), ties and signed zeros included", "[distribution]") {
+  // The oracle: the ids sorted by (value, id), every figure read off them.
+  std::uint64_t x = 88172645463325252ull;
+  for (const std::size_t n : {1u, 2u, 7u, 1000u}) {
+    std::vector<double> v(n);
+    for (double& y : v) {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      const int k = static_cast<int>(x % 9);
+      y = k == 0 ? 0.0 : k == 1 ? -0.0 : static_cast<double>(k % 5) * 0.25 - 0.5;  // few values, many ties
+    }
+    std::vector<std::int32_t> ids(n);
+    for (std::size_t i = 0; i < n; ++i) ids[i] = static_cast<std::int32_t>(i);
+    std::sort(ids.begin(), ids.end(), [&](std::int32_t a, std::int32_t b) { return v[a] < v[b] || (v[a] == v[b] && a < b); });
+    for (const std::size_t worst : {0u, 1u, 5u}) {
+      vsdm::DistributionOptions o;
+      o.percentiles = {0.1, 10, 50, 99, 100};
+      o.thresholds = {-0.25, 0.0, 0.3};
+      o.worst = worst;
+      const vsdm::Distribution d = vsdm::summarize(v, o);
+      INFO("n " << n << ", worst " << worst);
+      CHECK(d.min_id == ids.front());
+      CHECK(std::signbit(d.min) == std::signbit(v[ids.front()]));
+      CHECK(std::signbit(d.max) == std::signbit(v[ids.back()]));
+      CHECK(d.max == v[ids.back()]);
+      REQUIRE(d.worst.size() == std::min(worst, n));
+      for (std::size_t i = 0; i < d.worst.size(); ++i) CHECK(d.worst[i].first == ids[i]);
+      for (std::size_t p = 0; p < o.percentiles.size(); ++p) {
+        const double rank = std::ceil(o.percentiles[p] / 100.0 * static_cast<double>(n));
+        const double want = v[ids[static_cast<std::size_t>(std::max(1.0, rank)) - 1]];
+        CHECK(d.percentiles[p].second == want);
+        CHECK(std::signbit(d.percentiles[p].second) == std::signbit(want));
+      }
+      for (const double t : o.thresholds)
+        CHECK(d.count_below(t) == static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [&](double y) { return y < t; })));
+    }
+  }
 }

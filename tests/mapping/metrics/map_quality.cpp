@@ -9,6 +9,7 @@
 #include "kernel/exact/inversion_margin.h"
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/topology.h"
+#include "mapping/metrics/tet_quality.h"
 
 TEST_CASE("a similarity meets every floor and a crushed tet does not", "[map_quality]") {
   vsdm::CubeMeshOptions o;
@@ -62,4 +63,31 @@ TEST_CASE("a thin slab far from the origin is positive in binary64 but not in fl
   for (const std::int32_t t : q.float32.census.negative_ids) CHECK(q.margin[t] < vsdm::kFloat32UnitRoundoff);
   for (const std::int32_t t : q.float32.census.zero_ids) CHECK(q.margin[t] < vsdm::kFloat32UnitRoundoff);
   CHECK(q.below_float32_margin >= q.float32.census.negative + q.float32.census.zero);
+}
+
+TEST_CASE("map_quality gives the same figures at 1, 2 and 4 threads", "[map_quality]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 4;
+  const vsdm::TetMesh model = vsdm::make_cube_mesh(o);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(model);
+  const std::vector<vsdm::SurfaceInput> surfaces{{"OMS", topo.boundary_triangles()}};
+  vsdm::TetMesh mapped = model;
+  for (vsdm::Point3& p : mapped.points) p = {p[0] + 0.05 * std::sin(7 * p[1]), p[1] + 0.05 * std::cos(5 * p[2]), p[2]};
+  const vsdm::MapQuality a = vsdm::map_quality(model, mapped, surfaces, {}, 10, 1);
+  for (const unsigned threads : {2u, 4u}) {
+    const vsdm::MapQuality b = vsdm::map_quality(model, mapped, surfaces, {}, 10, threads);
+    CHECK(b.volume_share == a.volume_share);
+    CHECK(b.mapped.mean_ratio == a.mapped.mean_ratio);
+    CHECK(b.mapped.margin == a.mapped.margin);
+    CHECK(b.mapped.margin_summary.worst == a.mapped.margin_summary.worst);
+    CHECK(b.model_mean_ratio.min == a.model_mean_ratio.min);
+    REQUIRE(b.surfaces.size() == 1);
+    CHECK(b.surfaces[0].name == "OMS");
+    CHECK(b.surfaces[0].area_share == a.surfaces[0].area_share);
+    CHECK(b.mapped.float32.census.positive == a.mapped.float32.census.positive);
+    CHECK(b.floor_lines() == a.floor_lines());
+  }
+  // The figures are those of the parts computed one by one.
+  CHECK(a.mapped.mean_ratio == vsdm::mean_ratios(mapped));
+  CHECK(a.mapped.margin == vsdm::inversion_margins(mapped));
 }
