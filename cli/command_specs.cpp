@@ -28,7 +28,7 @@ std::vector<CommandSpec> make_specs() {
         {"quality", nullptr, "add the quality figures: mean ratios, inversion margins, the float32 census "
                              "(docs/quality.md)"},
         {"model", "M", "with --quality: MESH is a map of M (the same tets); adds volume and area shares against M"},
-        {"threads", "N", "threads of the validation and the census; 0: every core (default 0)"},
+        {"threads", "N", "threads of the validation, the census and the quality figures; 0: every core (default 0)"},
         kMaxIds,
         kQuiet}},
       {"convert", "IN OUT [options]", "convert a tet mesh between formats",
@@ -139,8 +139,8 @@ std::vector<CommandSpec> make_specs() {
         kReport,
         {"vtu", "V.vtu", "the mapped mesh with per-tet e_angle, e_vol, label and per-vertex class, for ParaView"},
         {"seed", "S", "every random choice (default 1)"},
-        {"threads", "N", "threads of the census, the validation, m4, v2/v6, the v4/v8 colour classes and the v5 "
-                         "mSDMs; 0: every core (default 0); results do not depend on it"},
+        {"threads", "N", "threads of the census, the validation, m4, v2/v6, the v4/v8 and v9 colour classes, the v5 "
+                         "mSDMs and the quality figures; 0: every core (default 0); results do not depend on it"},
         {"search", "pattern|gradient", "v4/v8 trial directions: the paper's seven pattern directions (default), or "
                                        "the local energy's descent directions (faster per visit, lower r_angle)"},
         {"mu-v", "X", "Eq. (7): 0 preserves angles only, 1 volumes only (default 0.5)"},

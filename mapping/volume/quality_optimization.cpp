@@ -585,7 +585,8 @@ class Optimizer {
 };
 
 void check_input(const TetMesh& mesh, const TetMesh& model, const MeshTopology& topo,
-                 const std::vector<ConstrainedSurface>& surfaces, const QualityOptimizationOptions& opt) {
+                 const std::vector<ConstrainedSurface>& surfaces, const QualityOptimizationOptions& opt,
+                 ThreadPool& pool) {
   const std::size_t nv = mesh.points.size();
   if (model.tets != mesh.tets || model.points.size() != nv)
     throw std::invalid_argument("optimize_quality: the mesh and the model differ in tets or vertex count");
@@ -619,7 +620,7 @@ void check_input(const TetMesh& mesh, const TetMesh& model, const MeshTopology& 
   for (const Tet& k : model.tets)
     w += signed_volume_approx(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]);
   if (!(w > 0)) throw std::invalid_argument("optimize_quality: the model's volume is not positive");
-  if (!exact_census(mesh).all_positive())
+  if (!exact_census(mesh, pool).all_positive())
     throw std::invalid_argument("optimize_quality: the mesh has non-positive tets (v9 starts from a certified map)");
 }
 
@@ -629,8 +630,8 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
                                            const std::vector<ConstrainedSurface>& surfaces,
                                            const QualityOptimizationOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  check_input(mesh, model, topo, surfaces, opt);
   ThreadPool pool(opt.threads);
+  check_input(mesh, model, topo, surfaces, opt, pool);
   Optimizer o(mesh, model, topo, surfaces, opt, pool);
   QualityOptimizationReport rep;
   std::vector<std::uint8_t> below_before;
