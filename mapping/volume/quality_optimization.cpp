@@ -208,8 +208,10 @@ class Optimizer {
   }
 
   // With the cache of v's ball (cache_distortion at any position of v):
-  // the same bits as computing every face anew, at 3/8 of the atan2.
-  double ball_distortion(std::int32_t v, const DistortionCache& c) const {
+  // the same bits as computing every face anew, at 3/8 of the atan2. The
+  // terms are not negative, so the partial sums never fall: once one
+  // reaches `bound` it is returned (the whole is at least that much).
+  double ball_distortion(std::int32_t v, const DistortionCache& c, double bound = INFINITY) const {
     const double angle_unit = 0.3 * 3.14159265358979323846 / 3, vol_unit = 0.3 / static_cast<double>(m_.tets.size());
     double e = 0;
     std::size_t i = 0;
@@ -230,6 +232,7 @@ class Optimizer {
       }
       const double share = signed_volume_approx(m_.points[k[0]], m_.points[k[1]], m_.points[k[2]], m_.points[k[3]]) * inv_w1_;
       e += over_threshold(err / 12 / angle_unit) + over_threshold(std::fabs(share - share0_[t]) / vol_unit);
+      if (e >= bound) return e;
     }
     return e;
   }
@@ -419,7 +422,7 @@ class Optimizer {
     const std::int32_t s = opt_.surface_of[v];
     const TargetSurface* target = s >= 0 ? surfaces_[s].target : nullptr;
     cache_distortion(v, w.distortion);
-    const double e0 = ball_distortion(v, w.distortion);
+    const double e0 = ball_distortion(v, w.distortion), less = e0 * (1 - 1e-9);
     w.cands.clear();
     for (const Point3& p : w.pts) {
       if (!finite(p) || p == x) continue;
@@ -428,13 +431,15 @@ class Optimizer {
       double e = 0;
       if (polish) {
         ball_scores_in_order(v, w.trial);
-        ok = keeps_scores(w.cur_in_order, w.trial) && (e = ball_distortion(v, w.distortion)) < e0 * (1 - 1e-9);
+        ok = keeps_scores(w.cur_in_order, w.trial) && (e = ball_distortion(v, w.distortion, less)) < less;
       } else {
         ball_scores(v, w.trial);
         const int c = compare(w.trial, w.cur);
         raises = c > 0;
-        e = c >= 0 ? ball_distortion(v, w.distortion) : 0.0;
-        ok = c > 0 || (c == 0 && e < e0 * (1 - 1e-9));
+        // A raise needs its whole distortion (to rank the raises); a trial
+        // of equal scores only whether it is below `less`.
+        e = c > 0 ? ball_distortion(v, w.distortion) : c == 0 ? ball_distortion(v, w.distortion, less) : 0.0;
+        ok = c > 0 || (c == 0 && e < less);
       }
       if (ok && target && !(target->distance(p) <= opt_.on_target_tolerance * target->size())) {
         ++count.refused_off_target;
