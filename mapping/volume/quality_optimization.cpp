@@ -86,6 +86,11 @@ class Optimizer {
         other = other || tri_refs_[r].first != opt.surface_of[v];
       movable_[v] = !other;
     }
+    vol_.resize(nt);
+    eta_.resize(nt);
+    pool_.for_chunks(nt, 4096, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t t = begin; t < end; ++t) measure(t);
+    });
     refresh_totals();
   }
 
@@ -109,21 +114,35 @@ class Optimizer {
   // The sums in blocks, added in block order: the same bits for any number
   // of threads.
   void refresh_totals() {
-    const double w = ordered_sum(pool_, m_.tets.size(), [&](std::size_t t) {
-      const Tet& k = m_.tets[t];
-      return signed_volume_approx(m_.points[k[0]], m_.points[k[1]], m_.points[k[2]], m_.points[k[3]]);
-    });
+    const double w = ordered_sum(pool_, m_.tets.size(), [&](std::size_t t) { return vol_[t]; });
     inv_w1_ = 1.0 / w;
     inv_s1_.clear();
     for (const ConstrainedSurface& s : surfaces_) inv_s1_.push_back(1.0 / total_area(face_shapes(m_.points, s.triangles)));
   }
 
+  // Tet t's score from its volume and mean ratio.
+  double score_of(std::size_t t, double vol, double eta) const {
+    const double rho = vol * inv_w1_ / share0_[t];
+    const double sigma = eta0_[t] > 0 ? eta / eta0_[t] : 1.0;
+    return std::min(rho / opt_.volume_share_floor, sigma / opt_.shape_floor);
+  }
+
+  // At the positions now (a trial's included).
   double tet_score(std::int32_t t) const {
     const Tet& k = m_.tets[t];
     const Point3 &a = m_.points[k[0]], &b = m_.points[k[1]], &c = m_.points[k[2]], &d = m_.points[k[3]];
-    const double rho = signed_volume_approx(a, b, c, d) * inv_w1_ / share0_[t];
-    const double sigma = eta0_[t] > 0 ? mean_ratio_magnitude(a, b, c, d) / eta0_[t] : 1.0;
-    return std::min(rho / opt_.volume_share_floor, sigma / opt_.shape_floor);
+    return score_of(static_cast<std::size_t>(t), signed_volume_approx(a, b, c, d), mean_ratio_magnitude(a, b, c, d));
+  }
+
+  // vol_ and eta_ of tet t at the positions now: at the start, and for the
+  // ball of every accepted move (the balls of one colour are disjoint, so
+  // concurrent moves write different tets). The scans over all tets
+  // (totals, scores) read them instead of measuring every tet again.
+  void measure(std::size_t t) {
+    const Tet& k = m_.tets[t];
+    const Point3 &a = m_.points[k[0]], &b = m_.points[k[1]], &c = m_.points[k[2]], &d = m_.points[k[3]];
+    vol_[t] = signed_volume_approx(a, b, c, d);
+    eta_[t] = mean_ratio_magnitude(a, b, c, d);
   }
 
   double triangle_score(std::int32_t s, std::int32_t f) const {
@@ -473,6 +492,7 @@ class Optimizer {
         pick = &c;
     if (!pick) return 0;
     m_.points[v] = pick->p;
+    for (const std::int32_t t : topo_.one_ball(v)) measure(static_cast<std::size_t>(t));
     moved_[v] = 1;
     ++(s >= 0 ? count.surface_moves : count.free_moves);
     return raise ? 2 : 1;
@@ -493,7 +513,7 @@ class Optimizer {
     pool_.for_chunks(nt, block, [&](std::size_t begin, std::size_t end) {
       Part& p = parts[begin / block];
       for (std::size_t t = begin; t < end; ++t) {
-        const double s = tet_score(static_cast<std::int32_t>(t));
+        const double s = score_of(t, vol_[t], eta_[t]);
         tet_scores_[t] = s;
         if (s < p.min) p.min = s, p.worst = static_cast<std::int32_t>(t);
         p.below_floor += s < 1;
@@ -585,6 +605,7 @@ class Optimizer {
   std::vector<std::uint8_t> moved_;                       // moved by this stage
   double inv_w1_ = 1;
   std::vector<double> inv_s1_;
+  std::vector<double> vol_, eta_;                         // per tet: volume, mean ratio now (measure)
   std::vector<double> tet_scores_;                        // of the last scores()
   std::vector<std::vector<double>> triangle_scores_;      // per surface, per triangle: likewise
 };
