@@ -1,9 +1,12 @@
 // Step v9: max-min quality optimisation of a certified map (see the header).
 //
-//   state: the mesh, per pass the mapped totals (volume, each surface's area)
+//   state: the mesh, per pass the mapped totals (volume, each surface's area),
+//          per tet its volume and mean ratio (kept by the accepted moves)
 //   per pass:
-//     bad = elements with score < goal; V = their movable vertices
-//     for v in V, ascending by the smallest score of its ball:
+//     bad = elements with score < goal; V = their movable vertices, free
+//     ones first, each group ascending by the smallest score of its ball
+//     colour V's groups first-fit in that order (no two of a colour share a tet)
+//     for each colour, its vertices v concurrently:
 //       trials(v) -> best by leximin of the capped ball scores, accepted
 //       only if exact positivity (and, constrained, no fold, on target)
 //   ends when nothing is below the goal, a pass moves nothing, or the
