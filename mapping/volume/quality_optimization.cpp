@@ -757,19 +757,26 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     rep.r_vol = d.r_vol;
     return d.r_angle < opt.min_r_angle || d.r_vol < opt.min_r_vol;
   };
-  bool low = below_targets();
+  // Whether the mesh now is below the targets, measured (a pass over every
+  // tet) only when a decision or the report needs it: not after the first
+  // polish_sweeps sweeps, which run whatever it says.
+  bool low = false, measured = false;
+  const auto low_now = [&] {
+    if (!measured) low = below_targets(), measured = true;
+    return low;
+  };
   for (std::size_t sweep = 0; rep.visits < opt.max_visits; ++sweep) {
-    if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !low)) break;
+    if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !low_now())) break;
     o.refresh_totals();
     std::size_t moves = 0;
     visit_colours(region, true, rep.passes + sweep + 1, moves);
     rep.polish_moves += moves;
     ++rep.polish_sweeps;
-    low = below_targets();
+    measured = measured && moves == 0;
     tick(rep.passes + sweep + 1, moves, true, true);
     if (moves == 0) break;
   }
-  rep.below_figure_targets = low;
+  rep.below_figure_targets = low_now();
   o.refresh_totals();
   std::vector<std::uint8_t> below_after;
   rep.after = o.scores(&below_after);
