@@ -64,6 +64,7 @@ m3 brain_m3_s3 3 1
 m3 brain_m3_s3_seed2 3 2
 m3 brain_m3_s3_seed3 3 3
 m3 brain_m3_s2.5 2.5 1
+m3 brain_m3_s2 2 1
 m3 brain_m3_s3.5 3.5 1
 m3 brain_m3_s4 4 1
 m3 brain_m3_s4_seed2 4 2
