@@ -331,6 +331,17 @@ class Optimizer {
   // The kernel centroid and the apex of a regular tet on the face opposite
   // v in its worst tet, and points on the way to each.
   void add_quality_trials(std::int32_t v, const Point3& x, std::vector<Point3>& out) const {
+    // v's worst tet, and whether its volume share (not its shape) sets its score.
+    std::int32_t worst = -1;
+    double ws = INFINITY;
+    bool volume_binds = false;
+    for (const std::int32_t t : topo_.one_ball(v)) {
+      const Tet& k = m_.tets[t];
+      const Point3 &a = m_.points[k[0]], &b = m_.points[k[1]], &c = m_.points[k[2]], &d = m_.points[k[3]];
+      const double vol = signed_volume_approx(a, b, c, d);
+      const double s = score_of(static_cast<std::size_t>(t), vol, mean_ratio_magnitude(a, b, c, d));
+      if (s < ws) ws = s, worst = t, volume_binds = vol * inv_w1_ / share0_[t] / opt_.volume_share_floor <= s;
+    }
     // The kernel centroid: deep inside the region where the ball is positive.
     const std::vector<HalfSpace3> hs = link_halfspaces(m_, topo_, v);
     const Box3 box = link_box(m_, topo_, v);
@@ -338,14 +349,8 @@ class Optimizer {
     Point3 kc;
     if (!poly.empty() && approx_volume_centroid(poly, kc) > 0)
       for (const double f : {1.0, 0.5, 0.2}) out.push_back(lerp(x, kc, f));
-    add_volume_share_trials(v, x, hs, box, out);
+    if (volume_binds && ws < opt_.goal) add_volume_share_trials(v, x, hs, box, out);
     // The apex of a regular tet on the face opposite v in its worst tet.
-    std::int32_t worst = -1;
-    double ws = INFINITY;
-    for (const std::int32_t t : topo_.one_ball(v)) {
-      const double s = tet_score(t);
-      if (s < ws) ws = s, worst = t;
-    }
     if (worst >= 0) {
       const Tet& k = m_.tets[worst];
       int at = 0;
@@ -365,8 +370,8 @@ class Optimizer {
     }
   }
 
-  // When the volume share is what holds the worst tet of v's ball down:
-  // the position that maximises the smallest volume share of the ball, and
+  // Called when the volume share is what holds the worst tet of v's ball
+  // below the goal: the position that maximises the smallest volume share of the ball, and
   // points on the way to it. A tet's volume is its link face's area times
   // v's distance to that face over 3, so the share ratio rho(t) is that
   // distance times area(t) / (3 share0(t) W): with the mapped total W held
@@ -376,21 +381,10 @@ class Optimizer {
   // ball are thin at once, each pulling v another way.
   void add_volume_share_trials(std::int32_t v, const Point3& x, const std::vector<HalfSpace3>& hs, const Box3& box,
                                std::vector<Point3>& out) const {
-    const IdRange ball = topo_.one_ball(v);
-    bool volume_binds = false;
-    double worst = INFINITY;
-    for (const std::int32_t t : ball) {
-      const Tet& k = m_.tets[t];
-      const Point3 &a = m_.points[k[0]], &b = m_.points[k[1]], &c = m_.points[k[2]], &d = m_.points[k[3]];
-      const double rho = signed_volume_approx(a, b, c, d) * inv_w1_ / share0_[t] / opt_.volume_share_floor;
-      const double s = tet_score(t);
-      if (s < worst) worst = s, volume_binds = rho <= s;
-    }
-    if (!volume_binds || !(worst < opt_.goal)) return;
     std::vector<double> weight;
     weight.reserve(hs.size());
     std::size_t i = 0;
-    for (const std::int32_t t : ball) {
+    for (const std::int32_t t : topo_.one_ball(v)) {
       const HalfSpace3& h = hs[i++];
       const double u[3] = {h.b[0] - h.a[0], h.b[1] - h.a[1], h.b[2] - h.a[2]};
       const double w[3] = {h.c[0] - h.a[0], h.c[1] - h.a[1], h.c[2] - h.a[2]};
