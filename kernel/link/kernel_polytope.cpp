@@ -259,7 +259,7 @@ ApproxMaximin approx_maximin_point(const std::vector<HalfSpace3>& hs, const Box3
   const auto margin = [&](const Point3& p) {
     double m = INFINITY;
     for (std::size_t i = 0; i < planes.size(); ++i) m = std::min(m, (dot(planes[i].n, p) - planes[i].d) * ws[i]);
-    return m * (planes.empty() ? 1.0 : wmin);
+    return m * wmin;  // called only with planes: wmin is finite
   };
   if (planes.empty() || !(span > 0)) {
     r.margin = planes.empty() ? INFINITY : margin(r.point);
