@@ -170,7 +170,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const vsdm::ChordSplitResult r = vsdm::split_chords(s, structures, sides);
   if (r.before.outer != found.outer || r.before.inner != found.inner) fail("before differs from find_chords");
   if (s.points.size() != m.points.size() + r.vertices_added) fail("vertex count");
-  if (r.vertices_added != r.split + r.faces_split) fail("vertices added != splits");
+  if (r.vertices_added != r.split + r.faces_split + r.tets_split) fail("vertices added != splits");
   if (s.tets.size() != m.tets.size() + r.tets_added || s.labels.size() != s.tets.size()) fail("tet count");
   for (std::size_t v = 0; v < m.points.size(); ++v)
     for (int a = 0; a < 3; ++a)
