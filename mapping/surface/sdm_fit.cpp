@@ -30,6 +30,8 @@
 // so a query stays a few cells' work however far the vertices travel.
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "mapping/surface/moving_point_grid.h"
 #include "mapping/target/principal_axes.h"
@@ -39,43 +41,91 @@ namespace vsdm {
 namespace {
 
 // The model's initial placement: its principal frame (area-weighted PCA)
-// onto the target's, largest spread onto largest extent, each principal
-// direction scaled so that the model spans 80% of the target's half extent
-// along it, centred on the target's centre (its star centre when known). The
-// frame map is a rotation (an axis is flipped when the two frames differ in
-// handedness) and the scales are positive, so the orientation is kept.
-void place_model(const SurfaceMapProblem& problem, std::vector<Point3>& x) {
-  const TargetSurface::Frame m = principal_axes(x, problem.triangles);
-  TargetSurface::Frame t = problem.target.principal_frame();
-  std::array<int, 3> order{0, 1, 2};
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return t.half_extent[a] > t.half_extent[b]; });
-  const TargetSurface::Frame sorted{t.centre, {t.axis[order[0]], t.axis[order[1]], t.axis[order[2]]},
-                                    {t.half_extent[order[0]], t.half_extent[order[1]], t.half_extent[order[2]]}};
-  t = sorted;
+// onto the target's, each principal direction scaled so that the model spans
+// 80% of the target's half extent along it, centred on the target's centre
+// (its star centre when known). The frame map is a rotation (an axis is
+// flipped when the two frames differ in handedness) and the scales are
+// positive, so the orientation is kept.
+//
+// Which model axis goes onto which target axis: of the six assignments, the
+// one of least cost = rotation angle (radians) + 4 x the scaling's
+// anisotropy (the sum over the axes of |log ratio - mean log ratio|, ratio =
+// target extent / model extent). vSDM maps a surface from where it lies
+// among the tets around it (steps v1 and v5), and in v5 the target is fitted
+// to that very surface, so the right assignment is the identity. Matching
+// "largest spread onto largest extent" alone swapped two axes whenever two
+// extents were close (a brain's width and length differ by ~4%, and the
+// area-weighted PCA here and the vertex PCA of the fitted target order them
+// differently): the surface was placed a quarter turn away from its tets,
+// and the shell around it tangled (a TetGen head with the brain inside:
+// 112k of 371k tets inverted after v6). With the weight 4, a quarter turn
+// (pi/2) is taken over no turn only when it makes the scaling more
+// anisotropic by less than pi/8 in log ratio, about 20% in extent, so a
+// surface placed anywhere still goes long axis onto long axis.
+std::array<Point3, 3> place_axes(const TargetSurface::Frame& m, const TargetSurface::Frame& t,
+                                 std::array<double, 3>& extents) {
+  auto dot = [](const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
   auto det = [](const std::array<Point3, 3>& a) {
     return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
            a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
   };
-  // The rotation nearest the identity among those taking the model's frame
-  // onto the target's: each target axis signed to agree with the model's
-  // (a PCA axis has no sign), and when the handedness differs, the axis that
-  // agrees least flipped back. A target with no preferred directions (equal
-  // extents: a sphere) takes the model's own axes, so the model is not
-  // rotated at all. vSDM relies on this: the surface is mapped from where
-  // it lies among the tets around it (steps v1 and v5).
+  // A target with no preferred directions (equal extents: a sphere) takes
+  // the model's own axes, so the model is not rotated at all.
   const double emax = std::max({t.half_extent[0], t.half_extent[1], t.half_extent[2]});
   const double emin = std::min({t.half_extent[0], t.half_extent[1], t.half_extent[2]});
-  if (emax - emin <= 1e-9 * emax) t.axis = m.axis;
-  auto dot = [](const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-  for (int k = 0; k < 3; ++k)
-    if (dot(t.axis[k], m.axis[k]) < 0.0)
-      for (double& v : t.axis[k]) v = -v;
-  if (det(m.axis) * det(t.axis) < 0.0) {
-    int worst = 0;
-    for (int k = 1; k < 3; ++k)
-      if (std::fabs(dot(t.axis[k], m.axis[k])) < std::fabs(dot(t.axis[worst], m.axis[worst]))) worst = k;
-    for (double& v : t.axis[worst]) v = -v;
+  if (emax - emin <= 1e-9 * emax) {
+    extents = t.half_extent;
+    return m.axis;
   }
+  std::array<int, 3> perm{0, 1, 2};
+  std::stable_sort(perm.begin(), perm.end(), [&](int a, int b) { return t.half_extent[a] > t.half_extent[b]; });
+  std::array<Point3, 3> best_axis{};
+  double best_cost = std::numeric_limits<double>::infinity();
+  // The extent-sorted assignment first, so that it wins ties.
+  std::array<int, 3> p = perm;
+  std::sort(p.begin(), p.end());
+  std::vector<std::array<int, 3>> candidates{perm};
+  do {
+    if (p != perm) candidates.push_back(p);
+  } while (std::next_permutation(p.begin(), p.end()));
+  for (const std::array<int, 3>& c : candidates) {
+    std::array<Point3, 3> axis{t.axis[c[0]], t.axis[c[1]], t.axis[c[2]]};
+    // Each target axis signed to agree with the model's (a PCA axis has no
+    // sign), and when the handedness differs, the axis that agrees least
+    // flipped back: the rotation nearest the identity for this assignment.
+    for (int k = 0; k < 3; ++k)
+      if (dot(axis[k], m.axis[k]) < 0.0)
+        for (double& v : axis[k]) v = -v;
+    if (det(m.axis) * det(axis) < 0.0) {
+      int worst = 0;
+      for (int k = 1; k < 3; ++k)
+        if (std::fabs(dot(axis[k], m.axis[k])) < std::fabs(dot(axis[worst], m.axis[worst]))) worst = k;
+      for (double& v : axis[worst]) v = -v;
+    }
+    // R = sum_k axis_k m_k^T; trace R = sum_k axis_k . m_k.
+    const double trace = dot(axis[0], m.axis[0]) + dot(axis[1], m.axis[1]) + dot(axis[2], m.axis[2]);
+    const double angle = std::acos(std::clamp((trace - 1.0) / 2.0, -1.0, 1.0));
+    double logs[3], mean = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = t.half_extent[c[k]];
+      logs[k] = m.half_extent[k] > 0.0 && e > 0.0 ? std::log(e / m.half_extent[k]) : 0.0;
+      mean += logs[k] / 3.0;
+    }
+    const double anisotropy = std::fabs(logs[0] - mean) + std::fabs(logs[1] - mean) + std::fabs(logs[2] - mean);
+    const double cost = angle + 4.0 * anisotropy;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_axis = axis;
+      extents = {t.half_extent[c[0]], t.half_extent[c[1]], t.half_extent[c[2]]};
+    }
+  }
+  return best_axis;
+}
+
+void place_model(const SurfaceMapProblem& problem, std::vector<Point3>& x) {
+  const TargetSurface::Frame m = principal_axes(x, problem.triangles);
+  TargetSurface::Frame t = problem.target.principal_frame();
+  t.axis = place_axes(m, t, t.half_extent);
   double scale[3];
   for (int k = 0; k < 3; ++k) scale[k] = m.half_extent[k] > 0.0 ? 0.8 * t.half_extent[k] / m.half_extent[k] : 1.0;
   for (Point3& p : x) {

@@ -293,3 +293,80 @@ TEST_CASE("mSDM: an m1 neighbourhood that starts no wider than it ends stays fin
   CHECK(r.fold_free);
   CHECK(certify_surface_map(r.points, model.triangles, sphere, false).certified());
 }
+
+namespace {
+
+// A unit icosphere (subdivision 3) scaled by `axes` along the rows of `rot`.
+Icosphere scaled_sphere(const std::array<double, 3>& axes, const Matrix3& rot) {
+  Icosphere s = make_icosphere(3);
+  for (Point3& p : s.points) {
+    Point3 q{0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i) q[i] += axes[k] * p[k] * rot[k][i];
+    p = q;
+  }
+  return s;
+}
+
+double median_turn_degrees(const std::vector<Point3>& a, const std::vector<Point3>& b) {
+  std::vector<double> deg;
+  for (std::size_t v = 0; v < a.size(); ++v) {
+    const double d = a[v][0] * b[v][0] + a[v][1] * b[v][1] + a[v][2] * b[v][2];
+    const double na = std::sqrt(a[v][0] * a[v][0] + a[v][1] * a[v][1] + a[v][2] * a[v][2]);
+    const double nb = std::sqrt(b[v][0] * b[v][0] + b[v][1] * b[v][1] + b[v][2] * b[v][2]);
+    deg.push_back(std::acos(std::clamp(d / (na * nb), -1.0, 1.0)) * 180.0 / M_PI);
+  }
+  std::nth_element(deg.begin(), deg.begin() + deg.size() / 2, deg.end());
+  return deg[deg.size() / 2];
+}
+
+}  // namespace
+
+TEST_CASE("mSDM: a surface is mapped from where it lies when two extents are close", "[msdm]") {
+  // The brain in a TetGen head: semi-axes within 4% of each other, and the
+  // model's area-weighted PCA orders its two longest spreads the other way
+  // round from the target's extents. Matching largest onto largest turned
+  // the map a quarter turn about the third axis (median turn ~70 degrees);
+  // the placement takes the assignment of least rotation when the scaling
+  // barely differs. Checked on the placement alone (m1 with no control
+  // points: place, then project): m1's learning may turn a round surface
+  // further, by an amount that depends on the seed.
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  const Matrix3 rot{{{c, -s, 0}, {s * 0.8, c * 0.8, -0.6}, {s * 0.6, c * 0.6, 0.8}}};
+  const Icosphere model = scaled_sphere({1.0, 0.96, 0.9}, rot);
+  // The same frame (EllipsoidTarget takes the axes as columns), the first
+  // two extents swapped: 0.96 along the model's longest axis, 1.0 along its
+  // second.
+  Matrix3 columns{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) columns[i][j] = rot[j][i];
+  const EllipsoidTarget ell({0, 0, 0}, {0.96, 1.0, 0.9}, columns);
+  MsdmOptions o;
+  o.m1.iterations_per_vertex = 0.0;
+  o.run_m4 = false;
+  const MsdmResult r = run_msdm(model.points, model.triangles, ell, {}, o);
+  REQUIRE(r.fold_free);
+  REQUIRE(certify_surface_map(r.points, model.triangles, ell, false).certified());
+  CHECK(median_turn_degrees(model.points, r.points) < 5.0);
+}
+
+TEST_CASE("mSDM: an elongated surface still goes long axis onto long axis", "[msdm]") {
+  const Matrix3 id{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  const Icosphere model = scaled_sphere({2.0, 1.0, 0.5}, id);
+  // The target's long axis along y (the columns are the axes): a quarter
+  // turn about z is the placement.
+  const Matrix3 quarter{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}};
+  const EllipsoidTarget ell({0, 0, 0}, {2.0, 1.0, 0.5}, quarter);
+  MsdmOptions o;
+  o.m1.iterations_per_vertex = 0.0;
+  o.run_m4 = false;
+  const MsdmResult r = run_msdm(model.points, model.triangles, ell, {}, o);
+  REQUIRE(r.fold_free);
+  REQUIRE(certify_surface_map(r.points, model.triangles, ell, false).certified());
+  std::size_t tip = 0;
+  for (std::size_t v = 1; v < model.points.size(); ++v)
+    if (model.points[v][0] > model.points[tip][0]) tip = v;
+  // The model's tip (x = 2) lands near an end of the target's long axis.
+  CHECK(std::fabs(r.points[tip][1]) > 1.6);
+  CHECK(std::fabs(r.points[tip][0]) < 0.6);
+}
