@@ -320,6 +320,18 @@ double median_turn_degrees(const std::vector<Point3>& a, const std::vector<Point
   return deg[deg.size() / 2];
 }
 
+// The placement alone: m1 with no control points (place, then project), m2,
+// no m4. The result must be a certified map.
+std::vector<Point3> placed_and_projected(const Icosphere& model, const EllipsoidTarget& ell) {
+  MsdmOptions o;
+  o.m1.iterations_per_vertex = 0.0;
+  o.run_m4 = false;
+  const MsdmResult r = run_msdm(model.points, model.triangles, ell, {}, o);
+  REQUIRE(r.fold_free);
+  REQUIRE(certify_surface_map(r.points, model.triangles, ell, false).certified());
+  return r.points;
+}
+
 }  // namespace
 
 TEST_CASE("mSDM: a surface is mapped from where it lies when two extents are close", "[msdm]") {
@@ -341,13 +353,8 @@ TEST_CASE("mSDM: a surface is mapped from where it lies when two extents are clo
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) columns[i][j] = rot[j][i];
   const EllipsoidTarget ell({0, 0, 0}, {0.96, 1.0, 0.9}, columns);
-  MsdmOptions o;
-  o.m1.iterations_per_vertex = 0.0;
-  o.run_m4 = false;
-  const MsdmResult r = run_msdm(model.points, model.triangles, ell, {}, o);
-  REQUIRE(r.fold_free);
-  REQUIRE(certify_surface_map(r.points, model.triangles, ell, false).certified());
-  CHECK(median_turn_degrees(model.points, r.points) < 5.0);
+  const std::vector<Point3> r = placed_and_projected(model, ell);
+  CHECK(median_turn_degrees(model.points, r) < 5.0);
 }
 
 TEST_CASE("mSDM: an elongated surface still goes long axis onto long axis", "[msdm]") {
@@ -357,16 +364,11 @@ TEST_CASE("mSDM: an elongated surface still goes long axis onto long axis", "[ms
   // turn about z is the placement.
   const Matrix3 quarter{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}};
   const EllipsoidTarget ell({0, 0, 0}, {2.0, 1.0, 0.5}, quarter);
-  MsdmOptions o;
-  o.m1.iterations_per_vertex = 0.0;
-  o.run_m4 = false;
-  const MsdmResult r = run_msdm(model.points, model.triangles, ell, {}, o);
-  REQUIRE(r.fold_free);
-  REQUIRE(certify_surface_map(r.points, model.triangles, ell, false).certified());
+  const std::vector<Point3> r = placed_and_projected(model, ell);
   std::size_t tip = 0;
   for (std::size_t v = 1; v < model.points.size(); ++v)
     if (model.points[v][0] > model.points[tip][0]) tip = v;
   // The model's tip (x = 2) lands near an end of the target's long axis.
-  CHECK(std::fabs(r.points[tip][1]) > 1.6);
-  CHECK(std::fabs(r.points[tip][0]) < 0.6);
+  CHECK(std::fabs(r[tip][1]) > 1.6);
+  CHECK(std::fabs(r[tip][0]) < 0.6);
 }
