@@ -685,7 +685,7 @@ void Pipeline::v9() {
   }
   qo.progress = [&](const QualityOptimizationOptions::Progress& p) {
     const std::string what = (p.polish ? "polish sweep " : "pass ") + std::to_string(p.pass);
-    progress("v9", p.polish ? -1 : static_cast<double>(p.pass - (p.done ? 0 : 1)) / static_cast<double>(qo.max_passes),
+    progress("v9", p.polish || p.pass > qo.max_passes ? -1 : static_cast<double>(p.pass - (p.done ? 0 : 1)) / static_cast<double>(qo.max_passes),
              what + (p.done ? ": " : " (running): ") + std::to_string(p.moves) + " moves, " +
                  std::to_string(p.visits) + " visits; " + std::to_string(p.below_floor) +
                  " elements below the floors, smallest score " + fmt(p.min_score));
@@ -696,7 +696,9 @@ void Pipeline::v9() {
                      std::to_string(qr.free_moves) + " free and " + std::to_string(qr.surface_moves) +
                      " surface moves (best trials refused: " + std::to_string(qr.refused_sign) + " by the exact sign, " +
                      std::to_string(qr.refused_fold) + " by the fold test, " + std::to_string(qr.refused_off_target) +
-                     " off target)" + (qr.budget_exhausted ? "; the work budget ran out" : "") + "; " +
+                     " off target)" +
+                     (qr.pass_extensions ? "; the pass budget grew " + std::to_string(qr.pass_extensions) + " times" : "") +
+                     (qr.budget_exhausted ? "; the work budget ran out" : "") + "; " +
                      std::to_string(qr.polish_sweeps) + " polish sweeps, " + std::to_string(qr.polish_moves) + " moves" +
                      (qr.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""));
   st.notes.push_back("smallest tet score " + fmt(qr.before.min_tet_score) + " -> " + fmt(qr.after.min_tet_score) +

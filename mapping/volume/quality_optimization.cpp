@@ -715,10 +715,19 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     }
     return true;
   };
+  const std::size_t pass_cap = std::max(opt.max_passes, opt.max_passes_cap > 0 ? opt.max_passes_cap : 5 * opt.max_passes);
+  const auto below_floors = [&] { return last.tets_below_floor + last.triangles_below_floor; };
+  std::size_t pass_limit = opt.max_passes, stretch_mark = below_floors();
   while (!rep.converged && !rep.budget_exhausted) {
-    if (rep.passes == opt.max_passes) {
-      rep.budget_exhausted = true;
-      break;
+    if (rep.passes == pass_limit) {
+      const std::size_t now = below_floors();
+      if (now == 0 || now >= stretch_mark || opt.pass_stretch == 0 || pass_limit >= pass_cap) {
+        rep.budget_exhausted = true;
+        break;
+      }
+      stretch_mark = now;
+      pass_limit = std::min(pass_cap, pass_limit + opt.pass_stretch);
+      ++rep.pass_extensions;
     }
     ++rep.passes;
     o.refresh_totals();

@@ -92,6 +92,17 @@ struct QualityOptimizationOptions {
   /// 40: on our brain and liver the smallest score still rose 1-5 % a pass
   /// after 12 passes, with elements below the floors until pass 22 (liver).
   std::size_t max_passes = 40;
+  /// The pass budget grows while it makes progress (as the correction's,
+  /// mapping/volume/correction.h): when max_passes passes are spent with
+  /// elements still below the floors and fewer of them than when the budget
+  /// began, another pass_stretch passes are granted, and so on while each
+  /// stretch ends with fewer elements below the floors than it began with,
+  /// up to max_passes_cap passes in all (0: 5 x max_passes). max_visits
+  /// bounds the work whatever the passes. On a TetGen head with the brain
+  /// inside (323k tets), 40 passes left 40 tets below v9's floors and 15
+  /// below 1/100 of their volume share; 200 passes left 8 and 7.
+  std::size_t pass_stretch = 20;
+  std::size_t max_passes_cap = 0;
   double min_gain = 0.01;
   /// Then sweeps over the vertices v9 moved and their link vertices, each
   /// move lowering the ball's distortion without lowering a capped score:
@@ -133,6 +144,7 @@ struct QualityScores {
 struct QualityOptimizationReport {
   QualityScores before, after;
   std::size_t passes = 0, visits = 0;
+  std::size_t pass_extensions = 0;  ///< stretches of pass_stretch passes granted beyond max_passes
   std::size_t free_moves = 0, surface_moves = 0;  ///< all moves (max-min and polish)
   std::size_t polish_moves = 0;                   ///< of which in the polish sweeps
   std::size_t polish_sweeps = 0;                  ///< sweeps run
@@ -144,7 +156,7 @@ struct QualityOptimizationReport {
   std::size_t refused_fold = 0;       ///< ... a surface triangle would fold (exact)
   std::size_t refused_off_target = 0; ///< ... farther than the tolerance from the target
   bool converged = false;             ///< a pass moved nothing, nothing was below the goal, or min_gain (options)
-  bool budget_exhausted = false;      ///< max_passes or max_visits ran out first
+  bool budget_exhausted = false;      ///< the passes (with their growth) or max_visits ran out first
   /// Tets below the floor before and at or above it after (what was raised).
   std::vector<std::int32_t> raised_tets;
   double seconds = 0;

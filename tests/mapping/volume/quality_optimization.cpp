@@ -269,3 +269,71 @@ TEST_CASE("v9 refuses bad input", "[quality_optimization]") {
   m.points[inner] = {5, 5, 5};  // inverts its ball
   CHECK_THROWS_AS(vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o), std::invalid_argument);
 }
+
+TEST_CASE("v9's pass budget grows only while the elements below the floors get fewer", "[quality_optimization]") {
+  const vsdm::SphereTarget s({0, 0, 0}, 1.0);
+  Crushed c = crushed_ball(s, 6, 2);
+  std::vector<vsdm::ConstrainedSurface> surfaces{{&s, c.model.boundary}};
+  vsdm::QualityOptimizationOptions o;
+  o.surface_of = c.model.surface_of;
+  o.polish_sweeps = 0;
+  o.max_passes = 1;
+  o.pass_stretch = 1;
+  o.max_passes_cap = 8;
+  // Floors this high, with the goal at them, keep elements below them for
+  // several passes (120 -> 83 -> 8 -> 0 on this ball).
+  o.volume_share_floor = 0.8;
+  o.shape_floor = 0.8;
+  o.goal = 1.0;
+  std::vector<std::size_t> below;  // elements below the floors after each pass
+  o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
+    if (p.done && !p.polish) below.push_back(p.below_floor);
+  };
+  TetMesh m = c.mapped.mesh;
+  const vsdm::QualityOptimizationReport r = vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o);
+  REQUIRE(below.size() == r.passes);
+  CHECK(vsdm::exact_census(m).all_positive());
+  // The rule replayed on the counts: at the end of the budget (unless the
+  // run converged in that pass), another pass while some are left, fewer
+  // than when the budget began, under the cap; otherwise the budget is spent.
+  std::size_t limit = 1, mark = r.before.tets_below_floor + r.before.triangles_below_floor, extensions = 0;
+  bool spent = false;
+  for (std::size_t p = 1; p <= below.size() && !spent; ++p) {
+    if (p < limit || (r.converged && p == below.size())) continue;
+    const std::size_t now = below[p - 1];
+    if (now == 0 || now >= mark || limit >= o.max_passes_cap) {
+      spent = true;
+      CHECK(p == r.passes);
+    } else {
+      mark = now;
+      ++limit;
+      ++extensions;
+    }
+  }
+  INFO("below the floors before: " << r.before.tets_below_floor + r.before.triangles_below_floor
+                                   << ", after each pass: " << [&] {
+                                        std::string t;
+                                        for (const std::size_t b : below) t += std::to_string(b) + " ";
+                                        return t;
+                                      }());
+  CHECK(extensions >= 2);  // the case exercises the growth
+  CHECK(r.pass_extensions == extensions);
+  CHECK(r.budget_exhausted == spent);
+  CHECK(r.passes <= o.max_passes_cap);
+  o.progress = nullptr;
+  // The cap: two passes in all, the second granted, then the budget is spent.
+  o.max_passes_cap = 2;
+  TetMesh capped = c.mapped.mesh;
+  const vsdm::QualityOptimizationReport rc = vsdm::optimize_quality(capped, c.model.mesh, c.topo, surfaces, o);
+  CHECK(rc.passes == 2);
+  CHECK(rc.pass_extensions == 1);
+  CHECK(rc.budget_exhausted);
+  CHECK(vsdm::exact_census(capped).all_positive());
+  // Without stretches: one pass, and the budget said so.
+  o.pass_stretch = 0;
+  TetMesh one = c.mapped.mesh;
+  const vsdm::QualityOptimizationReport r1 = vsdm::optimize_quality(one, c.model.mesh, c.topo, surfaces, o);
+  CHECK(r1.passes == 1);
+  CHECK(r1.pass_extensions == 0);
+  CHECK(r1.budget_exhausted);
+}
