@@ -721,7 +721,11 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
   while (!rep.converged && !rep.budget_exhausted) {
     if (rep.passes == pass_limit) {
       const std::size_t now = below_floors();
-      if (now == 0 || now >= stretch_mark || opt.pass_stretch == 0 || pass_limit >= pass_cap) {
+      // Half of the visits stay the polish's: more passes bought with its
+      // share lowered r_angle and r_vol below v8's on a 515k-tet head (the
+      // polish then got no visit), for one tet.
+      if (now == 0 || now >= stretch_mark || opt.pass_stretch == 0 || pass_limit >= pass_cap ||
+          rep.visits > opt.max_visits / 2) {
         rep.budget_exhausted = true;
         break;
       }

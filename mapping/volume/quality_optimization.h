@@ -97,8 +97,9 @@ struct QualityOptimizationOptions {
   /// elements still below the floors and fewer of them than when the budget
   /// began, another pass_stretch passes are granted, and so on while each
   /// stretch ends with fewer elements below the floors than it began with,
-  /// up to max_passes_cap passes in all (0: 5 x max_passes). max_visits
-  /// bounds the work whatever the passes. On a TetGen head with the brain
+  /// up to max_passes_cap passes in all (0: 5 x max_passes), and only
+  /// while at most half of max_visits is spent (the rest is the polish's).
+  /// max_visits bounds the work whatever the passes. On a TetGen head with the brain
   /// inside (323k tets), 40 passes left 40 tets below v9's floors and 15
   /// below 1/100 of their volume share; 200 passes left 8 and 7.
   std::size_t pass_stretch = 20;

@@ -329,6 +329,24 @@ TEST_CASE("v9's pass budget grows only while the elements below the floors get f
   CHECK(rc.pass_extensions == 1);
   CHECK(rc.budget_exhausted);
   CHECK(vsdm::exact_census(capped).all_positive());
+  // Half of the visits are the polish's: with more than half spent in the
+  // first pass, no pass is granted.
+  o.max_passes_cap = 8;
+  std::size_t first_pass_visits = 0;
+  o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
+    if (p.done && !p.polish && p.pass == 1) first_pass_visits = p.visits;
+  };
+  TetMesh probe = c.mapped.mesh;
+  vsdm::optimize_quality(probe, c.model.mesh, c.topo, surfaces, o);
+  REQUIRE(first_pass_visits > 0);
+  o.progress = nullptr;
+  o.max_visits = 2 * first_pass_visits - 1;
+  TetMesh halved = c.mapped.mesh;
+  const vsdm::QualityOptimizationReport rh = vsdm::optimize_quality(halved, c.model.mesh, c.topo, surfaces, o);
+  CHECK(rh.passes == 1);
+  CHECK(rh.pass_extensions == 0);
+  CHECK(rh.budget_exhausted);
+  o.max_visits = vsdm::QualityOptimizationOptions{}.max_visits;
   // Without stretches: one pass, and the budget said so.
   o.pass_stretch = 0;
   TetMesh one = c.mapped.mesh;
