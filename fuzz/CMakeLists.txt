@@ -77,3 +77,5 @@ vsdm_add_fuzzer(fuzz_map_certificate vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY
 vsdm_add_fuzzer(fuzz_surface_correction vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # The work budget of correction methods 1 and 2 on hard tangles, against GMP rationals.
 vsdm_add_fuzzer(fuzz_correction_budget vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# The jam breaker (mapping/volume/jam_breaker.h) on hard tangles, free and sliding, against GMP rationals.
+vsdm_add_fuzzer(fuzz_jam_breaker vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})

@@ -15,7 +15,10 @@
 //   - a growing budget (CorrectionBudget::max_work) stays within its cap,
 //     and grows only for a run that brought the count down;
 //   - work, not time, decides: a second run on the same input gives the
-//     same work and the same bits.
+//     same work and the same bits;
+//   - on the ball, the jam breaker that follows methods 1 and 2 (its own
+//     budget, 2e5 to about 1.2e6 units) never raises the count, its count
+//     after is the run's, and its heartbeats never rise.
 //
 // The bytes choose a Kuhn cube of 3 to 5 cells a side, either plain
 // (method 1, boundary fixed) or mapped radially onto the unit ball with its
@@ -87,6 +90,7 @@ struct Outcome {
   vsdm::CorrectionStop stop = vsdm::CorrectionStop::Done;
   std::size_t before = 0, after = 0;
   std::size_t extensions = 0, cap = 0;
+  std::size_t jam_work = 0;
 };
 
 }  // namespace
@@ -146,6 +150,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t share_byte = b.u8();
   const double region_share = share_byte % 5 == 0 ? 1.0 : (1 + share_byte % 64) / 64.0;
   const std::int32_t region_start = static_cast<std::int32_t>(b.u8() % m.tets.size());
+  const std::uint8_t jam_byte = b.u8();  // the jam breaker's budget (methods 1 and 2 on the ball)
 
   const TetMesh input = m;
   const std::size_t bad_before = rational_non_positive(input);
@@ -170,6 +175,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       o.after = r.after.zero + r.after.negative;
       o.extensions = r.budget_extensions;
       o.cap = r.budget_cap;
+      o.jam_work = r.jam.work;
+      if (r.jam.ran && r.jam.after != o.after) fail("the jam breaker's count after is not the run's");
+      if (r.jam.ran && r.jam.after > r.jam.before) fail("the jam breaker raised the count");
     } else {
       vsdm::SurfaceCorrectionOptions opt;
       opt.surface_of.assign(mesh.points.size(), -1);
@@ -178,7 +186,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       opt.fixed = fixed;
       opt.budget = budget;
       opt.method1_region_share = region_share;
-      opt.progress = [&](const vsdm::SurfaceCorrectionProgress& p) { trace.see(p.non_positive, p.work); };
+      // The jam breaker's heartbeats count its own work on top (its own
+      // budget): only their counts are checked.
+      opt.progress = [&](const vsdm::SurfaceCorrectionProgress& p) {
+        if (!p.jam) trace.see(p.non_positive, p.work);
+        else if (p.non_positive > trace.last_bad) fail("a jam breaker report has more non-positive tets than the one before");
+        else trace.last_bad = p.non_positive;
+      };
+      opt.jam.budget.work = 200'000 + (static_cast<std::size_t>(jam_byte) << 12);
+      opt.jam.budget.max_work = 2 * opt.jam.budget.work;
+      opt.jam.region_work = opt.jam.budget.work / 4;
       const vsdm::SurfaceCorrectionReport r =
           vsdm::correct_with_surfaces(mesh, topo, {{&sphere, topo.boundary_triangles()}}, opt);
       o.work = r.work;
@@ -187,6 +204,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       o.after = r.after.zero + r.after.negative;
       o.extensions = r.budget_extensions;
       o.cap = r.budget_cap;
+      o.jam_work = r.jam.work;
+      if (r.jam.ran && r.jam.after != o.after) fail("the jam breaker's count after is not the run's");
+      if (r.jam.ran && r.jam.after > r.jam.before) fail("the jam breaker raised the count");
     }
     o.points = mesh.points;
     return o;
@@ -221,6 +241,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   TetMesh again = input;
   const Outcome second = run(again);
   if (second.work != first.work || second.stop != first.stop || second.extensions != first.extensions ||
+      second.jam_work != first.jam_work ||
       std::memcmp(second.points.data(), first.points.data(), first.points.size() * sizeof(Point3)) != 0)
     fail("a second run on the same input differs (work " + std::to_string(first.work) + " vs " +
          std::to_string(second.work) + ")");

@@ -22,6 +22,7 @@ add_library(vsdm_mapping
   volume/relaxation.cpp                 # v2/v6 (Eigen)
   volume/correction.cpp                 # v3/v7: Correction method 1 (vsdm untangle)
   volume/surface_correction.cpp         # v3/v7: Correction method 2
+  volume/jam_breaker.cpp                # v3/v7: regions untangled together when methods 1 and 2 jam
   volume/preserving_map.cpp             # v4/v8, Eqs. (7)-(10)
   volume/quality_optimization.cpp       # v9: max-min quality (issue 13)
   # metrics/: Table 1 and the mSDM figures

@@ -91,6 +91,7 @@ add_executable(test_mapping
   mapping/volume/relaxation.cpp
   mapping/volume/correction.cpp
   mapping/volume/surface_correction.cpp
+  mapping/volume/jam_breaker.cpp
   mapping/volume/preserving_map.cpp
   mapping/volume/quality_optimization.cpp
   mapping/metrics/volume_distortion.cpp

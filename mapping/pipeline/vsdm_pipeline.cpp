@@ -425,7 +425,7 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
   const SurfaceFloor floor(aligned_, r_.mapped, surfaces, opt_.msdm.m4);
   so.validator = [&](std::int32_t v, const Point3& p, const std::vector<Point3>& x) { return floor.accepts(v, p, x); };
   so.progress = [&](const SurfaceCorrectionProgress& p) {
-    std::string text = "round " + std::to_string(p.round) + (p.in_round ? (p.method1 ? " (method 1)" : " (method 2)") : "") +
+    std::string text = "round " + std::to_string(p.round) + (p.jam ? " (jam breaker)" : p.in_round ? (p.method1 ? " (method 1)" : " (method 2)") : "") +
                        ": " + std::to_string(p.non_positive) + " non-positive";
     if (budget > 0)
       text += ", work " + fmt(static_cast<double>(p.work) / 1e6, 3) + " M units (stretch " + fmt(budget / 1e6) +
@@ -441,6 +441,7 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
                        std::to_string(cr.rounds) + " rounds: " + std::to_string(cr.method1_moves) +
                        " method-1 moves, " + std::to_string(cr.surface_moves) + " surface moves (method 2); work " +
                        fmt(static_cast<double>(cr.work) / 1e6) + " M units, stopped: " + to_string(cr.stop));
+    if (cr.jam.ran) st.notes.push_back(how + jam_note(cr.jam));
     if (cr.budget_extensions > 0)
       st.notes.push_back("the work budget grew " + std::to_string(cr.budget_extensions) + " times (stretches of " +
                          fmt(stretch / 1e6) + " M units, each granted because the last one lowered the count; cap " +

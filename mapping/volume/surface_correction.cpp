@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "kernel/link/kernel_polytope.h"
+#include "mapping/volume/jam_breaker.h"
 #include "kernel/link/link_kernel.h"
 #include "kernel/exact/orientation.h"
 #include "mapping/target/ellipsoid_target.h"
@@ -187,6 +188,76 @@ class SurfaceCorrector {
       if (opt_.descend && descend(v, rep)) ++descents_;
     }
     return moves;
+  }
+
+  // The jam breaker on what the rounds left: free vertices move in space,
+  // movable constrained ones slide along their target under this method's
+  // exact rules (b) to (d) of the header, checked for the whole region.
+  JamBreakerReport break_jams(SurfaceCorrectionReport& rep, const std::function<void(const JamBreakerProgress&)>& progress) {
+    std::vector<JamRole> role(mesh_.points.size(), JamRole::Fixed);
+    for (std::size_t v = 0; v < role.size(); ++v) {
+      const auto w = static_cast<std::int32_t>(v);
+      if (free_vertex(w)) role[v] = JamRole::Free;
+      else if (movable_[v]) role[v] = JamRole::Slide;
+    }
+    JamSlideRules rules;
+    const auto target = [this](std::int32_t v) -> const TargetSurface& { return *surfaces_[opt_.surface_of[v]].target; };
+    rules.project = [&](std::int32_t v, const Point3& p) { return target(v).project(p); };
+    rules.normal = [&](std::int32_t v, const Point3& p) { return target(v).normal(p); };
+    rules.faces = [&](std::int32_t v, std::vector<JamFace>& out) {
+      for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r)
+        if (triangle_positive(r)) out.push_back({centres_[tri_refs_[r].first], surfaces_[tri_refs_[r].first].triangles[tri_refs_[r].second]});
+    };
+    rules.accept = [&](const std::vector<std::int32_t>& moved, const std::vector<Point3>& old) {
+      std::vector<std::int32_t> refused;
+      std::vector<Point3> now(moved.size());
+      for (std::size_t i = 0; i < moved.size(); ++i) {
+        now[i] = mesh_.points[moved[i]];
+        // (c): on the target.
+        if (!finite(now[i]) || !(target(moved[i]).distance(now[i]) <= opt_.on_target_tolerance * target(moved[i]).size())) {
+          ++rep.refused_off_target;
+          refused.push_back(moved[i]);
+        }
+      }
+      // (b): no surface triangle around a moved vertex that was positive
+      // (every moved vertex at its old place) stops being so.
+      std::vector<std::size_t> refs;
+      for (const std::int32_t v : moved)
+        for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r) refs.push_back(r);
+      std::sort(refs.begin(), refs.end(), [&](std::size_t a, std::size_t b) { return tri_refs_[a] < tri_refs_[b]; });
+      refs.erase(std::unique(refs.begin(), refs.end(), [&](std::size_t a, std::size_t b) { return tri_refs_[a] == tri_refs_[b]; }),
+                 refs.end());
+      const auto put = [&](const std::vector<Point3>& at) {
+        for (std::size_t i = 0; i < moved.size(); ++i) mesh_.points[moved[i]] = at[i];
+      };
+      put(old);
+      std::vector<std::uint8_t> was(refs.size());
+      for (std::size_t i = 0; i < refs.size(); ++i) was[i] = triangle_positive(refs[i]);
+      put(now);
+      for (std::size_t i = 0; i < refs.size(); ++i)
+        if (was[i] && !triangle_positive(refs[i])) {
+          ++rep.refused_fold;
+          const Triangle& f = surfaces_[tri_refs_[refs[i]].first].triangles[tri_refs_[refs[i]].second];
+          for (const std::int32_t w : f)
+            if (std::find(moved.begin(), moved.end(), w) != moved.end()) refused.push_back(w);
+        }
+      // (d): the validator, for each moved vertex: the others at their new
+      // places, itself at its old one (the state its ring is judged from).
+      if (opt_.validator)
+        for (std::size_t i = 0; i < moved.size(); ++i) {
+          mesh_.points[moved[i]] = old[i];
+          const bool ok = opt_.validator(moved[i], now[i], mesh_.points);
+          mesh_.points[moved[i]] = now[i];
+          if (!ok) {
+            ++rep.refused_validator;
+            refused.push_back(moved[i]);
+          }
+        }
+      std::sort(refused.begin(), refused.end());
+      refused.erase(std::unique(refused.begin(), refused.end()), refused.end());
+      return refused;
+    };
+    return vsdm::break_jams(mesh_, topo_, role, rules, opt_.jam, progress);
   }
 
   // The clusters of what is left (after the final census).
@@ -602,6 +673,12 @@ SurfaceCorrectionReport correct_with_surfaces(TetMesh& mesh, const MeshTopology&
   }
   if (meter.stop()) rep.stop = *meter.stop();
   rep.work = work();
+  if (!cur.all_positive() && rep.stop != CorrectionStop::TimeGuard && opt.jam.max_left > 0) {
+    rep.jam = sc.break_jams(rep, [&](const JamBreakerProgress& p) {
+      if (opt.progress) opt.progress({rep.rounds, p.non_positive, 0, rep.work + p.work, true, false, true});
+    });
+    if (rep.jam.after < rep.jam.before) cur = exact_census(mesh);
+  }
   rep.budget_extensions = meter.extensions() + method1_extensions;
   rep.budget_cap = meter.cap();
   rep.after = cur;

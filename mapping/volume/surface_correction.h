@@ -107,6 +107,7 @@
 #include "kernel/mesh/tet_mesh.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/volume/correction.h"
+#include "mapping/volume/jam_breaker.h"
 #include "mapping/target/target_surface.h"
 
 namespace vsdm {
@@ -127,6 +128,7 @@ struct SurfaceCorrectionProgress {
   std::size_t work = 0;           ///< work units spent so far by the run (methods 1 and 2)
   bool in_round = false;          ///< a heartbeat during the round, not its end
   bool method1 = false;           ///< the heartbeat or round end of a Correction method 1 run inside it
+  bool jam = false;               ///< the jam breaker's (work: the rounds' plus the breaker's own)
 };
 
 struct SurfaceCorrectionOptions {
@@ -175,6 +177,11 @@ struct SurfaceCorrectionOptions {
   /// fold; exact rules), and keep going while such steps happen, up to
   /// max_rounds. A descent towards repairs that single moves cannot reach.
   bool descend = true;
+  /// The jam breaker (mapping/volume/jam_breaker.h), run once after the
+  /// rounds when tets are left (at most jam.max_left; 0: never), unless the
+  /// wall-clock guard fired. Its work is its own budget's (jam.budget), not
+  /// part of `budget`: the rounds may have spent theirs.
+  JamBreakerOptions jam;
 };
 
 struct SurfaceCorrectionReport {
@@ -206,6 +213,9 @@ struct SurfaceCorrectionReport {
   std::vector<StuckCluster> stuck;
   double seconds = 0.0;
   double method1_seconds = 0.0;       ///< of which in correct_inversions
+  /// The jam breaker's run (ran false when it did not run); its work is not
+  /// in `work`. `after` and `stuck` include what it did.
+  JamBreakerReport jam;
   bool success() const { return after.all_positive(); }
 };
 

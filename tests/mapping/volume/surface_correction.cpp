@@ -659,6 +659,7 @@ TEST_CASE("descent steps along the surface repair what single moves cannot", "[s
       opt.surface_of = b.surface_of;
       opt.fixed = fixed;
       opt.descend = descend;
+      opt.jam.max_left = 0;  // the descent alone (the jam breaker would clear some of what it leaves)
       const vsdm::SurfaceCorrectionReport r = vsdm::correct_with_surfaces(b.mesh, topo, {{&s, b.boundary}}, opt);
       left[descend] = oracle_non_positive(b.mesh);
       CHECK(left[descend] == r.after.total() - r.after.positive);

@@ -1,0 +1,299 @@
+// mapping/volume/jam_breaker.h: regions of free and sliding vertices
+// untangled together, checked against the GMP rational oracle, long-double
+// distances to the target, and bit-identity of what must not move.
+#include "mapping/volume/jam_breaker.h"
+
+#include <cstring>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/topology.h"
+#include "tests/support/ball_mesh.h"
+#include "tests/support/exact_oracle.h"
+#include "mapping/volume/surface_correction.h"
+
+using vsdm::JamRole;
+using vsdm::Point3;
+using vsdm::TetMesh;
+
+namespace {
+
+std::size_t oracle_non_positive(const TetMesh& m) {
+  std::size_t n = 0;
+  for (const vsdm::Tet& k : m.tets)
+    n += vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) !=
+         vsdm::Sign::Positive;
+  return n;
+}
+
+std::vector<JamRole> boundary_fixed(const TetMesh& m, const vsdm::MeshTopology& t) {
+  std::vector<JamRole> r(m.points.size(), JamRole::Free);
+  for (std::size_t v = 0; v < m.points.size(); ++v)
+    if (t.on_boundary(static_cast<std::int32_t>(v))) r[v] = JamRole::Fixed;
+  return r;
+}
+
+// The cube of the jam below: n cells a side, every interior vertex jittered,
+// every third interior vertex (by a seeded draw) fixed besides the boundary.
+struct Jam {
+  TetMesh mesh;
+  std::vector<JamRole> role;
+};
+
+Jam cube_jam(int n, double jitter, std::uint64_t seed) {
+  vsdm::CubeMeshOptions o;
+  o.n = n;
+  o.jitter = jitter;
+  o.seed = seed;
+  Jam j{vsdm::make_cube_mesh(o), {}};
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(j.mesh);
+  j.role = boundary_fixed(j.mesh, topo);
+  std::uint64_t r = seed * 2654435761u;
+  for (JamRole& x : j.role) {
+    r = r * 6364136223846793005ull + 1442695040888963407ull;
+    if (x == JamRole::Free && (r >> 33) % 3 == 0) x = JamRole::Fixed;
+  }
+  return j;
+}
+
+std::vector<std::uint8_t> fixed_of(const std::vector<JamRole>& role) {
+  std::vector<std::uint8_t> f(role.size());
+  for (std::size_t v = 0; v < role.size(); ++v) f[v] = role[v] == JamRole::Fixed;
+  return f;
+}
+
+// Tets that are non-positive (oracle) and have no movable vertex.
+std::size_t oracle_unreachable(const TetMesh& m, const std::vector<JamRole>& role) {
+  std::size_t n = 0;
+  for (const vsdm::Tet& k : m.tets) {
+    if (vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) ==
+        vsdm::Sign::Positive)
+      continue;
+    bool movable = false;
+    for (std::int32_t v : k) movable |= role[v] != JamRole::Fixed;
+    n += !movable;
+  }
+  return n;
+}
+
+bool same_bits(const Point3& a, const Point3& b) { return std::memcmp(&a, &b, sizeof(Point3)) == 0; }
+
+}  // namespace
+
+TEST_CASE("a tet with four fixed vertices: the breaker changes nothing and says so", "[jam_breaker]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 3;
+  o.jitter = 0.2;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  const vsdm::MeshTopology t0 = vsdm::MeshTopology::build(m);
+  vsdm::glue_tet(m, t0.boundary_triangles()[0], -0.1, 1);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  const std::vector<JamRole> role = boundary_fixed(m, topo);  // the glued tet's four vertices too
+  REQUIRE(role.back() == JamRole::Fixed);
+  const TetMesh input = m;
+  REQUIRE(oracle_non_positive(m) == 1);
+  const vsdm::JamBreakerReport r = vsdm::break_jams(m, topo, role, {}, {});
+  CHECK(r.ran);
+  CHECK(r.before == 1);
+  CHECK(r.after == 1);
+  CHECK(r.unreachable == 1);
+  CHECK(r.regions_tried == 0);
+  CHECK(r.regions_kept == 0);
+  CHECK(std::memcmp(m.points.data(), input.points.data(), m.points.size() * sizeof(Point3)) == 0);
+  CHECK(vsdm::jam_note(r).find("1 left with no movable vertex") != std::string::npos);
+}
+
+
+TEST_CASE("jams that Correction method 1 cannot break: the breaker lowers the count, fixed vertices keep their bits",
+          "[jam_breaker]") {
+  // Cubes with a third of the interior vertices fixed, on which method 1
+  // stops with "no moves" or "no progress" (a search over seeds found them;
+  // the test checks that it still does), and the breaker, run after it,
+  // lowers the count: (seed, jitter) of a 4-cell cube.
+  for (const auto& [seed, jitter] : std::vector<std::pair<std::uint64_t, double>>{{8, 0.8}, {170, 0.8}, {188, 0.8}, {106, 1.0}}) {
+    INFO("seed " << seed);
+    Jam j = cube_jam(4, jitter, seed);
+    vsdm::CorrectionOptions co;
+    co.fixed = fixed_of(j.role);
+    const vsdm::CorrectionReport c = vsdm::correct_inversions(j.mesh, co);
+    REQUIRE((c.stop == vsdm::CorrectionStop::NoMoves || c.stop == vsdm::CorrectionStop::Patience));
+    const std::size_t left = oracle_non_positive(j.mesh);
+    const std::size_t unreachable = oracle_unreachable(j.mesh, j.role);
+    REQUIRE(left > unreachable);  // method 1 left tets it could move
+    const TetMesh input = j.mesh;
+    const vsdm::MeshTopology topo = vsdm::MeshTopology::build(j.mesh);
+    const vsdm::JamBreakerReport r = vsdm::break_jams(j.mesh, topo, j.role, {}, {});
+    CHECK(r.ran);
+    CHECK(r.before == left);
+    CHECK(r.after == oracle_non_positive(j.mesh));
+    CHECK(r.after < left);
+    CHECK(r.after >= unreachable);
+    CHECK(r.unreachable == oracle_unreachable(j.mesh, j.role));
+    CHECK(r.regions_kept >= 1);
+    CHECK(r.vertices_moved >= 1);
+    CHECK(r.slides == 0);
+    for (std::size_t v = 0; v < j.role.size(); ++v)
+      if (j.role[v] == JamRole::Fixed) REQUIRE(same_bits(j.mesh.points[v], input.points[v]));
+    CHECK(j.mesh.tets == input.tets);
+  }
+  // Seed 188: everything method 1 left is reachable, and the breaker clears it.
+  Jam j = cube_jam(4, 0.8, 188);
+  vsdm::CorrectionOptions co;
+  co.fixed = fixed_of(j.role);
+  vsdm::correct_inversions(j.mesh, co);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(j.mesh);
+  const vsdm::JamBreakerReport r = vsdm::break_jams(j.mesh, topo, j.role, {}, {});
+  CHECK(r.stop == vsdm::CorrectionStop::Done);
+  CHECK(oracle_non_positive(j.mesh) == 0);
+}
+
+TEST_CASE("after random tangles the count never rises, and the same input gives the same bits", "[jam_breaker]") {
+  std::mt19937_64 rng(12);
+  for (int trial = 0; trial < 12; ++trial) {
+    INFO("trial " << trial);
+    Jam j = cube_jam(3 + trial % 3, 0.5 + 0.1 * (trial % 7), 1000 + static_cast<std::uint64_t>(trial));
+    // Big single moves on top of the jitter.
+    std::uniform_int_distribution<std::size_t> pick(0, j.mesh.points.size() - 1);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t v = pick(rng);
+      if (j.role[v] == JamRole::Free)
+        for (double& c : j.mesh.points[v]) c += u(rng);
+    }
+    const TetMesh input = j.mesh;
+    const std::size_t bad = oracle_non_positive(j.mesh);
+    const vsdm::MeshTopology topo = vsdm::MeshTopology::build(j.mesh);
+    vsdm::JamBreakerOptions jo;
+    jo.max_left = 100000;
+    jo.budget.work = 2'000'000;
+    jo.budget.max_work = 4'000'000;
+    std::vector<std::size_t> seen;
+    const vsdm::JamBreakerReport r = vsdm::break_jams(j.mesh, topo, j.role, {}, jo, [&](const vsdm::JamBreakerProgress& p) {
+      seen.push_back(p.non_positive);
+    });
+    CHECK(r.before == bad);
+    CHECK(r.after == oracle_non_positive(j.mesh));
+    CHECK(r.after <= bad);
+    CHECK(r.work <= jo.budget.max_work + jo.region_work);
+    for (std::size_t i = 0; i < seen.size(); ++i) CHECK(seen[i] <= (i == 0 ? bad : seen[i - 1]));
+    if (r.regions_kept == 0) CHECK(std::memcmp(j.mesh.points.data(), input.points.data(), input.points.size() * sizeof(Point3)) == 0);
+    for (std::size_t v = 0; v < j.role.size(); ++v)
+      if (j.role[v] == JamRole::Fixed) REQUIRE(same_bits(j.mesh.points[v], input.points[v]));
+    TetMesh again = input;
+    const vsdm::JamBreakerReport r2 = vsdm::break_jams(again, topo, j.role, {}, jo);
+    CHECK(r2.work == r.work);
+    CHECK(std::memcmp(again.points.data(), j.mesh.points.data(), input.points.size() * sizeof(Point3)) == 0);
+  }
+}
+
+TEST_CASE("sliding vertices stay on their sphere and no positive boundary triangle folds", "[jam_breaker]") {
+  // A ball whose boundary (on the unit sphere) was pushed along the sphere
+  // at several vertices, every interior vertex fixed: only slides can help.
+  const vsdm::SphereTarget s({0, 0, 0}, 1.0);
+  vsdm::test::BallMesh b = vsdm::test::sphere_ball(4, s);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(b.mesh);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  for (std::size_t v = 0; v < b.mesh.points.size(); v += 5)
+    if (b.surface_of[v] == 0) {
+      Point3& p = b.mesh.points[v];
+      p = s.project({p[0] + u(rng), p[1] + u(rng), p[2] + u(rng)});
+    }
+  const std::size_t bad = oracle_non_positive(b.mesh);
+  REQUIRE(bad > 0);
+  const std::vector<std::uint8_t> folded_before = vsdm::test::oracle_folded(b.mesh.points, b.boundary, s.centre());
+  std::vector<JamRole> role(b.mesh.points.size(), JamRole::Fixed);
+  for (std::size_t v = 0; v < role.size(); ++v)
+    if (b.surface_of[v] == 0) role[v] = JamRole::Slide;
+  // The rules of method 2 as a test would write them: on the sphere, no
+  // positive triangle folds (by the rational oracle).
+  std::vector<std::vector<std::size_t>> around(b.mesh.points.size());
+  for (std::size_t f = 0; f < b.boundary.size(); ++f)
+    for (std::int32_t v : b.boundary[f]) around[v].push_back(f);
+  vsdm::JamSlideRules rules;
+  rules.project = [&](std::int32_t, const Point3& p) { return s.project(p); };
+  rules.normal = [&](std::int32_t, const Point3& p) { return s.normal(p); };
+  rules.faces = [&](std::int32_t v, std::vector<vsdm::JamFace>& out) {
+    for (std::size_t f : around[v]) {
+      const vsdm::Triangle& t = b.boundary[f];
+      if (vsdm::test::rational_orientation(s.centre(), b.mesh.points[t[0]], b.mesh.points[t[1]], b.mesh.points[t[2]]) ==
+          vsdm::Sign::Positive)
+        out.push_back({s.centre(), t});
+    }
+  };
+  std::size_t refusals = 0;
+  rules.accept = [&](const std::vector<std::int32_t>& moved, const std::vector<Point3>& old) {
+    std::vector<std::int32_t> refused;
+    std::vector<Point3> now(moved.size());
+    for (std::size_t i = 0; i < moved.size(); ++i) now[i] = b.mesh.points[moved[i]];
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      if (vsdm::test::sphere_distance(s, now[i]) > 1e-12L) refused.push_back(moved[i]);
+      for (std::size_t f : around[moved[i]]) {
+        const vsdm::Triangle& t = b.boundary[f];
+        const bool pos_now = vsdm::test::rational_orientation(s.centre(), b.mesh.points[t[0]], b.mesh.points[t[1]],
+                                                              b.mesh.points[t[2]]) == vsdm::Sign::Positive;
+        for (std::size_t k = 0; k < moved.size(); ++k) b.mesh.points[moved[k]] = old[k];
+        const bool pos_before = vsdm::test::rational_orientation(s.centre(), b.mesh.points[t[0]], b.mesh.points[t[1]],
+                                                                 b.mesh.points[t[2]]) == vsdm::Sign::Positive;
+        for (std::size_t k = 0; k < moved.size(); ++k) b.mesh.points[moved[k]] = now[k];
+        if (pos_before && !pos_now) refused.push_back(moved[i]);
+      }
+    }
+    refusals += refused.size();
+    return refused;
+  };
+  const TetMesh input = b.mesh;
+  const vsdm::JamBreakerReport r = vsdm::break_jams(b.mesh, topo, role, rules, {});
+  CHECK(r.ran);
+  CHECK(r.after == oracle_non_positive(b.mesh));
+  CHECK(r.after < bad);
+  CHECK(r.slides >= 1);
+  CHECK(r.slides == r.vertices_moved);
+  const std::vector<std::uint8_t> folded_after = vsdm::test::oracle_folded(b.mesh.points, b.boundary, s.centre());
+  for (std::size_t f = 0; f < b.boundary.size(); ++f) CHECK((!folded_after[f] || folded_before[f]));
+  for (std::size_t v = 0; v < role.size(); ++v) {
+    if (role[v] == JamRole::Fixed) REQUIRE(same_bits(b.mesh.points[v], input.points[v]));
+    else REQUIRE(vsdm::test::sphere_distance(s, b.mesh.points[v]) <= 1e-12L);
+  }
+  INFO("refused slides " << refusals);
+}
+
+TEST_CASE("bad input to the breaker throws invalid_argument", "[jam_breaker]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 2;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  std::vector<JamRole> role(m.points.size() - 1, JamRole::Free);
+  CHECK_THROWS_AS(vsdm::break_jams(m, topo, role, {}, {}), std::invalid_argument);
+  role.assign(m.points.size(), JamRole::Slide);
+  CHECK_THROWS_AS(vsdm::break_jams(m, topo, role, {}, {}), std::invalid_argument);
+}
+
+TEST_CASE("methods 1 and 2 hand their jam to the breaker and report it", "[jam_breaker]") {
+  // The cube jam of seed 188 inside correct_with_surfaces (no surface: the
+  // boundary and a third of the interior fixed).
+  Jam j = cube_jam(4, 0.8, 188);
+  vsdm::SurfaceCorrectionOptions opt;
+  opt.surface_of.assign(j.mesh.points.size(), -1);
+  opt.fixed = fixed_of(j.role);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(j.mesh);
+  TetMesh without = j.mesh;
+  opt.jam.max_left = 0;
+  const vsdm::SurfaceCorrectionReport r0 = vsdm::correct_with_surfaces(without, topo, {}, opt);
+  CHECK_FALSE(r0.jam.ran);
+  REQUIRE(oracle_non_positive(without) > 0);
+  opt.jam.max_left = 2000;
+  std::size_t jam_beats = 0;
+  opt.progress = [&](const vsdm::SurfaceCorrectionProgress& p) { jam_beats += p.jam; };
+  const vsdm::SurfaceCorrectionReport r = vsdm::correct_with_surfaces(j.mesh, topo, {}, opt);
+  CHECK(r.jam.ran);
+  CHECK(r.jam.before == oracle_non_positive(without));
+  CHECK(r.after.negative + r.after.zero == oracle_non_positive(j.mesh));
+  CHECK(r.after.negative + r.after.zero < r.jam.before);
+  CHECK(r.success());
+  CHECK(r.stuck.empty());
+  CHECK(jam_beats >= 1);
+  CHECK(vsdm::jam_note(r.jam).find(std::to_string(r.jam.before) + " -> 0 non-positive") != std::string::npos);
+}
