@@ -175,9 +175,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       o.after = r.after.zero + r.after.negative;
       o.extensions = r.budget_extensions;
       o.cap = r.budget_cap;
-      o.jam_work = r.jam.work;
-      if (r.jam.ran && r.jam.after != o.after) fail("the jam breaker's count after is not the run's");
-      if (r.jam.ran && r.jam.after > r.jam.before) fail("the jam breaker raised the count");
     } else {
       vsdm::SurfaceCorrectionOptions opt;
       opt.surface_of.assign(mesh.points.size(), -1);

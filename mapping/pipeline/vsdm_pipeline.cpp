@@ -472,6 +472,7 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
     r_.mapped.points = input;
     SurfaceCorrectionOptions ro = so;
     ro.method1_region_share = 1.0;
+    ro.jam.max_left = 0;  // the jam breaker ran after the first run (its cost once, not twice)
     const SurfaceCorrectionReport rr = correct_with_surfaces(r_.mapped, topo_, surfaces, ro);
     describe(rr, ro, "again from the step's input, method 1's regions unshared: ");
     if (rr.after.zero + rr.after.negative < left) {

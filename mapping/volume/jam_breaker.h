@@ -108,8 +108,8 @@ struct JamBreakerOptions {
   /// The volume term's weight (Garanzha et al.'s lambda).
   double lambda = 1.0;
   /// Its own budget: 1e8 units (about 10 s), growing by 1e8 while the
-  /// count falls, up to 5e8.
-  CorrectionBudget budget{100'000'000, 0.0, 20'000'000, 500'000'000, 100'000'000};
+  /// count falls, up to 3e8 (v7 runs up to three times in `vsdm map`).
+  CorrectionBudget budget{100'000'000, 0.0, 20'000'000, 300'000'000, 100'000'000};
 };
 
 struct JamBreakerProgress {
