@@ -3,6 +3,8 @@
 // rationals. Every finite double converts to mpq exactly, so this sign is
 // the truth the filtered predicates must reproduce.
 
+#include <cstddef>
+
 #include <gmpxx.h>
 
 #include "kernel/exact/sign.h"
@@ -26,6 +28,14 @@ inline mpq_class rational_det(const Point3& a, const Point3& b, const Point3& c,
 inline Sign rational_orientation(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   const int s = sgn(rational_det(a, b, c, d));
   return s > 0 ? Sign::Positive : s < 0 ? Sign::Negative : Sign::Zero;
+}
+
+/// The tets of m that are not strictly positive, by the rational sign.
+inline std::size_t oracle_non_positive(const TetMesh& m) {
+  std::size_t n = 0;
+  for (const Tet& k : m.tets)
+    n += rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) != Sign::Positive;
+  return n;
 }
 
 }  // namespace vsdm::test

@@ -12,6 +12,8 @@
 
 using vsdm::TetMesh;
 
+using vsdm::test::oracle_non_positive;
+
 namespace {
 
 std::vector<std::uint8_t> boundary_fixed(const TetMesh& m) {
@@ -19,14 +21,6 @@ std::vector<std::uint8_t> boundary_fixed(const TetMesh& m) {
   std::vector<std::uint8_t> f(m.points.size(), 0);
   for (std::size_t v = 0; v < m.points.size(); ++v) f[v] = t.on_boundary(static_cast<std::int32_t>(v));
   return f;
-}
-
-std::size_t oracle_non_positive(const TetMesh& m) {
-  std::size_t n = 0;
-  for (const vsdm::Tet& k : m.tets)
-    n += vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) !=
-         vsdm::Sign::Positive;
-  return n;
 }
 
 // A 10-cell cube with every interior vertex jittered by up to 1.5 cells:

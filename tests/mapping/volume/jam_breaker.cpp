@@ -18,15 +18,9 @@ using vsdm::JamRole;
 using vsdm::Point3;
 using vsdm::TetMesh;
 
-namespace {
+using vsdm::test::oracle_non_positive;
 
-std::size_t oracle_non_positive(const TetMesh& m) {
-  std::size_t n = 0;
-  for (const vsdm::Tet& k : m.tets)
-    n += vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) !=
-         vsdm::Sign::Positive;
-  return n;
-}
+namespace {
 
 std::vector<JamRole> boundary_fixed(const TetMesh& m, const vsdm::MeshTopology& t) {
   std::vector<JamRole> r(m.points.size(), JamRole::Free);

@@ -25,6 +25,8 @@ using vsdm::Sign;
 using vsdm::TetMesh;
 using vsdm::test::rational_orientation;
 
+using vsdm::test::oracle_non_positive;
+
 namespace {
 
 // The ball meshes and the fold and distance oracles (tests/support/ball_mesh.h).
@@ -33,13 +35,6 @@ using vsdm::test::BallMesh;
 using vsdm::test::oracle_folded;
 using vsdm::test::sphere_ball;
 using vsdm::test::sphere_distance;
-
-std::size_t oracle_non_positive(const TetMesh& m) {
-  std::size_t n = 0;
-  for (const vsdm::Tet& k : m.tets)
-    n += rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) != Sign::Positive;
-  return n;
-}
 
 std::size_t count(const std::vector<std::uint8_t>& f) {
   std::size_t n = 0;
