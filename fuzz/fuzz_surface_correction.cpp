@@ -98,6 +98,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Bounded work per input (a tangled ball keeps method 1 busy).
   o.max_rounds = 1 + b.u8() % 4;
   o.method1_max_rounds = 1 + b.u8() % 8;
+  // The jam breaker after the rounds, on a budget that fits a fuzz run: its
+  // default (1e8 units, growing to 3e8) is seconds of work per call, and
+  // tens of seconds under the sanitizers (a 10 s timeout found it).
+  // fuzz_jam_breaker and fuzz_correction_budget fuzz its budget itself.
+  o.jam.budget.work = 1'000'000;
+  o.jam.budget.stretch = 1'000'000;
+  o.jam.budget.max_work = 2'000'000;
+  o.jam.region_work = 250'000;
 
   // Moves: vertex, then its displacement (in units of a cell); constrained
   // vertices go back onto their sphere; some vertices become fixed.
