@@ -22,8 +22,9 @@
 //         f(J) = tr(J^T J) / chi(det J, eps)^(2/3) + lambda (det^2 J + 1) / chi(det J, eps),
 //         chi(D, eps) = (D + sqrt(eps^2 + D^2)) / 2,
 //     J the Jacobian from a reference tet to the tet (its own shape for a
-//     positive tet, a regular tet of the region's mean volume for a
-//     non-positive or nearly flat one); chi keeps f finite for inverted
+//     positive tet, its mirror image for an inverted one, a regular tet of
+//     the local mean volume for a flat or nearly flat one, its vertices'
+//     positive tets giving that volume); chi keeps f finite for inverted
 //     tets, and eps falls with the smallest det as in the paper. Each
 //     positive surface triangle around a sliding vertex adds the tet
 //     (star centre, triangle) with its own shape as reference: the barrier
