@@ -5,7 +5,8 @@
 //     triangles; every tet strictly positive (mpq); the total volume and
 //     each label's exactly the input's moved by the reported relabelling;
 //     every structure a genus-0 ball strictly inside; every tet with a
-//     free vertex unless a split was refused;
+//     free vertex unless a split was refused (with ChordSides::Outer, a
+//     tet inside a structure may keep four vertices on its surface);
 //   - refused: the mesh is left as it was, and the refusal is the one the
 //     input calls for: NonPositive exactly when a tet of the unflipped
 //     mesh is non-positive (mpq); a structure repair refused over the
@@ -91,13 +92,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   vsdm::PrepareOptions po;
   po.structures = {{12}, {51}};
   po.repair.max_share = share;
+  const vsdm::ChordSides sides = chords == 1 ? vsdm::ChordSides::Outer : vsdm::ChordSides::Both;
   if (chords == 0) po.chords.reset();
-  else po.chords = chords == 1 ? vsdm::ChordSides::Outer : vsdm::ChordSides::Both;
+  else po.chords = sides;
   const TetMesh input = m;
   const vsdm::PrepareResult r = vsdm::prepare_mesh(m, po);
   if (r.ok()) {
     if (non_positive) fail("a mesh with a non-positive tet was prepared");
-    const std::string v = vsdm::test::prepare_violation(input, m, r, po.structures);
+    const std::string v = vsdm::test::prepare_violation(input, m, r, po.structures, sides);
     if (!v.empty()) fail(v);
     return 0;
   }
@@ -125,7 +127,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!r2.ok() && r2.reason.find("nothing would be left") == std::string::npos)
       fail("refused over the budget, and without a budget: " + r2.reason);
     if (r2.ok()) {
-      const std::string v = vsdm::test::prepare_violation(input, again, r2, po.structures);
+      const std::string v = vsdm::test::prepare_violation(input, again, r2, po.structures, sides);
       if (!v.empty()) fail(v);
     }
     return 0;

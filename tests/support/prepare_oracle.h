@@ -29,9 +29,12 @@ inline std::set<std::array<std::int32_t, 3>> unoriented_boundary(const TetMesh& 
 }
 
 /// in: the mesh given to prepare_mesh (valid, every tet positive or
-/// negative after reorientation); out: the mesh it returned with r.
+/// negative after reorientation); out: the mesh it returned with r; sides:
+/// the chord sides it was given (ChordSides::Outer leaves a tet inside a
+/// structure with four vertices on its surface as it is: kernel/repair/chords.h).
 inline std::string prepare_violation(const TetMesh& in, const TetMesh& out, const PrepareResult& r,
-                                     const std::vector<std::vector<std::int32_t>>& structures) {
+                                     const std::vector<std::vector<std::int32_t>>& structures,
+                                     ChordSides sides = ChordSides::Both) {
   const std::size_t nv = in.points.size();
   if (out.points.size() < nv || std::memcmp(out.points.data(), in.points.data(), nv * sizeof(Point3)) != 0)
     return "an old vertex moved or vanished";
@@ -87,9 +90,14 @@ inline std::string prepare_violation(const TetMesh& in, const TetMesh& out, cons
   if (!structures_valid(out, structures)) return "a structure is not a genus-0 ball strictly inside";
   if (r.chords_ran && r.chords.refused.empty() && r.chords.refused_tets.empty()) {
     const VertexClasses vc = classify_vertices(out, MeshTopology::build(out), structures);
-    for (const Tet& q : out.tets)
-      if (std::none_of(q.begin(), q.end(), [&](std::int32_t v) { return vc.cls[v] == VertexClass::Inner; }))
-        return "a tet has no free vertex";
+    for (std::size_t t = 0; t < out.tets.size(); ++t) {
+      const Tet& q = out.tets[t];
+      if (std::any_of(q.begin(), q.end(), [&](std::int32_t v) { return vc.cls[v] == VertexClass::Inner; })) continue;
+      const bool in_structure = std::any_of(structures.begin(), structures.end(), [&](const std::vector<std::int32_t>& s) {
+        return std::find(s.begin(), s.end(), out.labels[t]) != s.end();
+      });
+      if (!(sides == ChordSides::Outer && in_structure)) return "a tet has no free vertex";
+    }
   }
   return {};
 }
