@@ -701,7 +701,8 @@ void Pipeline::v9() {
                      " off target)" +
                      (qr.pass_extensions ? "; the pass budget grew " + std::to_string(qr.pass_extensions) + " times" : "") +
                      (qr.budget_exhausted ? "; the work budget ran out" : "") + "; " +
-                     std::to_string(qr.polish_sweeps) + " polish sweeps, " + std::to_string(qr.polish_moves) + " moves" +
+                     std::to_string(qr.polish_sweeps) + " polish sweeps (" + std::to_string(qr.guarded_sweeps) +
+                     " guarding a figure below v8's), " + std::to_string(qr.polish_moves) + " moves" +
                      (qr.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""));
   st.notes.push_back("smallest tet score " + fmt(qr.before.min_tet_score) + " -> " + fmt(qr.after.min_tet_score) +
                      ", triangle score " + fmt(qr.before.min_triangle_score) + " -> " + fmt(qr.after.min_triangle_score) +

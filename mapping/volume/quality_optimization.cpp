@@ -233,9 +233,12 @@ class Optimizer {
   // the same bits as computing every face anew, at 3/8 of the atan2. The
   // terms are not negative, so the partial sums never fall: once one
   // reaches `bound` it is returned (the whole is at least that much).
-  double ball_distortion(std::int32_t v, const DistortionCache& c, double bound = INFINITY) const {
+  // With `parts`, also its angle and volume terms apart (parts[0], parts[1]).
+  double ball_distortion(std::int32_t v, const DistortionCache& c, double bound = INFINITY,
+                         double* parts = nullptr) const {
     const double angle_unit = 0.3 * 3.14159265358979323846 / 3, vol_unit = 0.3 / static_cast<double>(m_.tets.size());
     double e = 0;
+    if (parts) parts[0] = parts[1] = 0;
     std::size_t i = 0;
     for (const std::int32_t t : topo_.one_ball(v)) {
       const Tet& k = m_.tets[t];
@@ -253,7 +256,9 @@ class Optimizer {
         err += std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]) + std::fabs(b[2] - a[2]);
       }
       const double share = signed_volume_approx(m_.points[k[0]], m_.points[k[1]], m_.points[k[2]], m_.points[k[3]]) * inv_w1_;
-      e += over_threshold(err / 12 / angle_unit) + over_threshold(std::fabs(share - share0_[t]) / vol_unit);
+      const double a = over_threshold(err / 12 / angle_unit), b = over_threshold(std::fabs(share - share0_[t]) / vol_unit);
+      e += a + b;
+      if (parts) parts[0] += a, parts[1] += b;
       if (e >= bound) return e;
     }
     return e;
@@ -438,7 +443,9 @@ class Optimizer {
     const std::int32_t s = opt_.surface_of[v];
     const TargetSurface* target = s >= 0 ? surfaces_[s].target : nullptr;
     cache_distortion(v, w.distortion);
-    const double e0 = ball_distortion(v, w.distortion), less = e0 * (1 - 1e-9);
+    double parts0[2], parts[2];
+    const double e0 = ball_distortion(v, w.distortion, INFINITY, parts0), less = e0 * (1 - 1e-9);
+    const bool guarded = polish && (guard_angle_ || guard_volume_);
     w.cands.clear();
     for (const Point3& p : w.pts) {
       if (!finite(p) || p == x) continue;
@@ -447,7 +454,9 @@ class Optimizer {
       double e = 0;
       if (polish) {
         ball_scores_in_order(v, w.trial);
-        ok = keeps_scores(w.cur_in_order, w.trial) && (e = ball_distortion(v, w.distortion, less)) < less;
+        ok = keeps_scores(w.cur_in_order, w.trial) &&
+             (e = ball_distortion(v, w.distortion, less, guarded ? parts : nullptr)) < less &&
+             (!guarded || ((!guard_angle_ || parts[0] <= parts0[0]) && (!guard_volume_ || parts[1] <= parts0[1])));
       } else {
         ball_scores(v, w.trial);
         const int c = compare(w.trial, w.cur);
@@ -542,6 +551,11 @@ class Optimizer {
     return q;
   }
 
+  // Which of Table 1's figures the polish guards: while r_angle (r_vol) is
+  // below its target, a polish move must not raise the angle (volume) terms
+  // of the ball's distortion, only lower the other. Set between sweeps.
+  void guard(bool angle, bool volume) { guard_angle_ = angle, guard_volume_ = volume; }
+
   // The movable vertices that moved and their movable link vertices: where
   // the polish sweeps look.
   std::vector<std::int32_t> moved_region() const {
@@ -600,6 +614,7 @@ class Optimizer {
   std::vector<std::pair<std::int32_t, std::int32_t>> tri_refs_;  // (surface, triangle)
   std::vector<std::uint8_t> movable_;
   std::vector<std::uint8_t> moved_;                       // moved by this stage
+  bool guard_angle_ = false, guard_volume_ = false;       // guard()
   double inv_w1_ = 1;
   std::vector<double> inv_s1_;
   std::vector<double> vol_, eta_;                         // per tet: volume, mean ratio now (measure)
@@ -766,14 +781,28 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
   };
   // Whether the mesh now is below the targets, measured (a pass over every
   // tet) only when a decision or the report needs it: not after the first
-  // polish_sweeps sweeps, which run whatever it says.
+  // polish_sweeps sweeps, which run whatever it says, unless the figures
+  // are guarded (then before every sweep, to set the guards).
   bool low = false, measured = false;
   const auto low_now = [&] {
     if (!measured) low = below_targets(), measured = true;
     return low;
   };
+  // With the guard: once a figure was below its target, the polish goes on
+  // to max_polish_sweeps (while it moves), guarding each figure below its
+  // target, and both once neither is: it then lowers the distortion only
+  // where neither figure's terms rise. (Stopping as soon as the figures
+  // were back left r_vol 5 points lower on a 215k-tet Gmsh head.)
+  const bool guarded = opt.guard_figures && (opt.min_r_angle > 0 || opt.min_r_vol > 0);
+  bool was_low = false;
   for (std::size_t sweep = 0; rep.visits < opt.max_visits; ++sweep) {
-    if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !low_now())) break;
+    if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !was_low && !low_now())) break;
+    if (guarded && (low_now() || was_low)) {
+      const bool angle = rep.r_angle < opt.min_r_angle, volume = rep.r_vol < opt.min_r_vol;
+      was_low = true;
+      o.guard(angle || !volume, volume || !angle);
+      ++rep.guarded_sweeps;
+    }
     o.refresh_totals();
     std::size_t moves = 0;
     visit_colours(region, true, rep.passes + sweep + 1, moves);

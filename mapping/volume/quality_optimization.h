@@ -114,6 +114,14 @@ struct QualityOptimizationOptions {
   std::size_t polish_sweeps = 2;
   std::size_t max_polish_sweeps = 12;
   double min_r_angle = 0, min_r_vol = 0;
+  /// While a figure is below its target (measured before each sweep), a
+  /// polish move may not raise that figure's terms of the ball's distortion:
+  /// the polish then trades only the other figure. Once a figure has been
+  /// below, the polish runs to max_polish_sweeps (while it moves), guarding
+  /// both figures when neither is below. Without the guard, the polish of a
+  /// 215k-tet Gmsh head raised r_vol 61.2 -> 72.0 % and lowered r_angle
+  /// 58.2 -> 57.9 %, below v8's.
+  bool guard_figures = true;
   std::size_t max_visits = 2000000;  ///< vertex visits in all (the work budget)
   double on_target_tolerance = 1e-12;  ///< times target.size()
   /// Threads (0: every core). The passes and sweeps move the vertices of
@@ -149,6 +157,7 @@ struct QualityOptimizationReport {
   std::size_t free_moves = 0, surface_moves = 0;  ///< all moves (max-min and polish)
   std::size_t polish_moves = 0;                   ///< of which in the polish sweeps
   std::size_t polish_sweeps = 0;                  ///< sweeps run
+  std::size_t guarded_sweeps = 0;                 ///< of which guarded (guard_figures)
   /// r_angle and r_vol after the polish (computed when there are targets),
   /// and whether they are still below the targets.
   double r_angle = 0, r_vol = 0;
