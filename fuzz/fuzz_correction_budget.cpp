@@ -40,7 +40,6 @@
 #include <string>
 #include <vector>
 
-#include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/tet_mesh.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/target/sphere_target.h"
@@ -67,10 +66,7 @@ constexpr std::size_t kStepSlack = 400'000;
 using vsdm::fuzz::Bytes;
 using vsdm::fuzz::rational_non_positive;
 
-Point3 on_sphere(const Point3& p) {
-  const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-  return {p[0] / n, p[1] / n, p[2] / n};
-}
+using vsdm::fuzz::on_unit_sphere;
 
 // Progress reports: non-positive counts never rise, work never falls.
 struct Trace {
@@ -97,33 +93,14 @@ struct Outcome {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes b(data, size);
-  vsdm::CubeMeshOptions co;
-  co.n = 3 + b.u8() % 3;
-  co.size = 2.0;
-  co.origin = {-1, -1, -1};
-  TetMesh m = vsdm::make_cube_mesh(co);
-  const bool ball = b.u8() % 2;  // methods 1 and 2 on a ball, or method 1 on the cube
-  if (ball)
-    for (Point3& p : m.points) {
-      const double inf = std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
-      if (inf > 0) p = on_sphere(p), p = {p[0] * inf, p[1] * inf, p[2] * inf};
-    }
-  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
-  std::vector<std::uint8_t> on_boundary(m.points.size(), 0);
-  for (const vsdm::Triangle& t : topo.boundary_triangles())
-    for (const std::int32_t v : t) on_boundary[v] = 1;
+  vsdm::fuzz::TangledCube c = vsdm::fuzz::tangled_cube(b);  // methods 1 and 2 on a ball, or method 1 on the cube
+  TetMesh& m = c.mesh;
+  const vsdm::MeshTopology& topo = c.topo;
+  const bool ball = c.ball;
+  const double cell = c.cell;
+  const std::vector<std::uint8_t>& on_boundary = c.on_boundary;
 
-  // A deep jitter of every interior vertex, then big single moves.
-  const double cell = 2.0 / co.n;
-  const double jitter = cell * 1.5 * (b.u8() % 5) / 4.0;
-  std::uint32_t seed = b.u8() | (b.u8() << 8);
-  for (std::size_t v = 0; v < m.points.size(); ++v) {
-    if (on_boundary[v]) continue;
-    for (double& x : m.points[v]) {
-      seed = seed * 1664525u + 1013904223u;
-      x += jitter * ((seed >> 8) / 8388608.0 - 1.0);
-    }
-  }
+  // Big single moves after the jitter.
   std::vector<std::uint8_t> fixed(m.points.size(), 0);
   for (int k = 0; k < 8 && !b.done(); ++k) {
     const std::size_t v = (b.u8() | (b.u8() << 8)) % m.points.size();
@@ -131,7 +108,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Point3& p = m.points[v];
     const Point3 q{p[0] + b.unit() * s, p[1] + b.unit() * s, p[2] + b.unit() * s};
     if (!on_boundary[v]) p = q;
-    else if (ball && (q[0] != 0 || q[1] != 0 || q[2] != 0)) p = on_sphere(q);
+    else if (ball && (q[0] != 0 || q[1] != 0 || q[2] != 0)) p = on_unit_sphere(q);
     if (b.u8() % 4 == 0) fixed[v] = 1;
   }
   vsdm::CorrectionBudget budget;
@@ -213,7 +190,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const bool verbose = std::getenv("VSDM_FUZZ_VERBOSE") != nullptr;
   if (verbose)
     std::fprintf(stderr, "%s n=%d: non-positive %zu -> %zu, work %zu of %zu (cap %zu, %zu extensions), stop: %s\n",
-                 ball ? "ball" : "cube", co.n, first.before, first.after, first.work, budget.work, cap,
+                 ball ? "ball" : "cube", c.n, first.before, first.after, first.work, budget.work, cap,
                  first.extensions, vsdm::to_string(first.stop));
   if (first.before != bad_before) fail("the census before differs from the rational one");
   const std::size_t bad_after = rational_non_positive(m);

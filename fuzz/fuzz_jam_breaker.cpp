@@ -33,7 +33,6 @@
 #include <vector>
 
 #include "fuzz/correction_checks.h"
-#include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/tet_mesh.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/volume/jam_breaker.h"
@@ -52,10 +51,7 @@ using vsdm::fuzz::rational_non_positive;
   __builtin_trap();
 }
 
-Point3 on_sphere(const Point3& p) {
-  const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-  return {p[0] / n, p[1] / n, p[2] / n};
-}
+using vsdm::fuzz::on_unit_sphere;
 
 long double sphere_distance(const Point3& p) {
   long double q = 0;
@@ -71,40 +67,22 @@ bool positive_about_centre(const std::vector<Point3>& x, const vsdm::Triangle& t
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes b(data, size);
-  vsdm::CubeMeshOptions co;
-  co.n = 3 + b.u8() % 3;
-  co.size = 2.0;
-  co.origin = {-1, -1, -1};
-  TetMesh m = vsdm::make_cube_mesh(co);
-  const bool ball = b.u8() % 2;
-  if (ball)
-    for (Point3& p : m.points) {
-      const double inf = std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
-      if (inf > 0) p = on_sphere(p), p = {p[0] * inf, p[1] * inf, p[2] * inf};
-    }
-  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  vsdm::fuzz::TangledCube c = vsdm::fuzz::tangled_cube(b);
+  TetMesh& m = c.mesh;
+  const vsdm::MeshTopology& topo = c.topo;
+  const bool ball = c.ball;
+  const double cell = c.cell;
   const std::vector<vsdm::Triangle> boundary = topo.boundary_triangles();
   std::vector<JamRole> role(m.points.size(), JamRole::Free);
-  for (const vsdm::Triangle& t : boundary)
-    for (const std::int32_t v : t) role[v] = ball ? JamRole::Slide : JamRole::Fixed;
-
-  const double cell = 2.0 / co.n;
-  const double jitter = cell * 1.5 * (b.u8() % 5) / 4.0;
-  std::uint32_t seed = b.u8() | (b.u8() << 8);
-  for (std::size_t v = 0; v < m.points.size(); ++v) {
-    if (role[v] != JamRole::Free) continue;
-    for (double& x : m.points[v]) {
-      seed = seed * 1664525u + 1013904223u;
-      x += jitter * ((seed >> 8) / 8388608.0 - 1.0);
-    }
-  }
+  for (std::size_t v = 0; v < m.points.size(); ++v)
+    if (c.on_boundary[v]) role[v] = ball ? JamRole::Slide : JamRole::Fixed;
   for (int k = 0; k < 8 && !b.done(); ++k) {
     const std::size_t v = b.u16() % m.points.size();
     const double s = 3 * cell * (b.u8() % 4) / 3.0;
     Point3& p = m.points[v];
     const Point3 q{p[0] + b.unit() * s, p[1] + b.unit() * s, p[2] + b.unit() * s};
     if (role[v] == JamRole::Free) p = q;
-    else if (role[v] == JamRole::Slide && (q[0] != 0 || q[1] != 0 || q[2] != 0)) p = on_sphere(q);
+    else if (role[v] == JamRole::Slide && (q[0] != 0 || q[1] != 0 || q[2] != 0)) p = on_unit_sphere(q);
     if (b.u8() % 4 == 0) role[v] = JamRole::Fixed;
   }
   vsdm::JamBreakerOptions opt;
@@ -127,8 +105,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const std::int32_t v : boundary[f]) around[v].push_back(f);
   TetMesh* current = &m;
   vsdm::JamSlideRules rules;
-  rules.project = [](std::int32_t, const Point3& p) { return on_sphere(p); };
-  rules.normal = [](std::int32_t, const Point3& p) { return on_sphere(p); };
+  rules.project = [](std::int32_t, const Point3& p) { return on_unit_sphere(p); };
+  rules.normal = [](std::int32_t, const Point3& p) { return on_unit_sphere(p); };
   rules.faces = [&](std::int32_t v, std::vector<vsdm::JamFace>& out) {
     for (const std::size_t f : around[v])
       if (positive_about_centre(current->points, boundary[f])) out.push_back({{0, 0, 0}, boundary[f]});
@@ -164,7 +142,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   static const bool verbose = std::getenv("VSDM_FUZZ_VERBOSE") != nullptr;
   if (verbose)
-    std::fprintf(stderr, "%s n=%d: %s\n", ball ? "ball" : "cube", co.n, vsdm::jam_note(r).c_str());
+    std::fprintf(stderr, "%s n=%d: %s\n", ball ? "ball" : "cube", c.n, vsdm::jam_note(r).c_str());
   if (r.before != bad_before) fail("the count before differs from the rational one");
   const std::size_t bad_after = rational_non_positive(m);
   if (r.after != bad_after) fail("the count after differs from the rational one");
