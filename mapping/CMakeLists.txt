@@ -13,6 +13,7 @@ add_library(vsdm_mapping
   surface/msdm.cpp
   surface/sdm_fit.cpp                   # m1
   surface/foldover_removal.cpp          # m2, Eq. (1)
+  surface/convex_embedding.cpp          # m2's fallback: Tutte + stereographic (Eigen)
   surface/ffd_landmarks.cpp             # m3
   surface/angle_area_optimization.cpp   # m4, Eqs. (2)-(6)
   surface/fold_test.cpp

@@ -184,9 +184,27 @@ MsdmResult run_msdm(const std::vector<Point3>& points, const std::vector<Triangl
     remove_foldovers(problem, x, options.m2, false, r);
     problem.validator = constraints.validator;
     if (!constraints.validate_m2) r.notes.push_back("the caller's validator is not asked in m2 (validate_m2 off)");
-    if (finish(r, t0) > 0)
-      return stop("m2 left " + std::to_string(result.stages.back().folds.folded()) + " folded faces after " +
-                  std::to_string(r.iterations) + " sweeps");
+    const std::size_t left = finish(r, t0);
+    if (left > 0) {
+      const std::string m2_failure =
+          "m2 left " + std::to_string(left) + " folded faces after " + std::to_string(r.iterations) + " sweeps";
+      if (!options.m2_embedding.enabled) return stop(m2_failure);
+      // Eq. (1) has stalled in a folded state (a long thin arm crumpled onto
+      // itself is a fixed point of the centroid sweeps): the surface afresh
+      // by a map that is fold-free by construction.
+      StageReport e;
+      e.name = "m2 embedding";
+      e.title = "convex-combination embedding (Tutte), m2 having stalled";
+      const auto t1 = std::chrono::steady_clock::now();
+      if (!constraints.validate_m2) problem.validator = nullptr;
+      embed_convex(problem, x, options.m2_embedding, e);
+      problem.validator = constraints.validator;
+      const std::size_t still = finish(e, t1);
+      if (still > 0) {
+        std::string why = e.notes.empty() ? std::string() : e.notes.back();
+        return stop(m2_failure + "; the convex-combination embedding did not help (" + why + ")");
+      }
+    }
   }
   if (!problem.landmarks.empty()) {
     StageReport r;

@@ -6,7 +6,8 @@
 //   m1  SDM fit: competitive learning with random control points on the
 //       target (mapping/surface/sdm_fit.cpp)
 //   m2  foldover removal: Eq. (1) on all vertices, repeated until no face is
-//       folded (mapping/surface/foldover_removal.cpp)
+//       folded (mapping/surface/foldover_removal.cpp); when it stalls, a
+//       convex-combination embedding (mapping/surface/convex_embedding.cpp)
 //   m3  landmarks by free-form deformation, then m2 again with the landmarks
 //       fixed if needed (mapping/surface/ffd_landmarks.cpp)
 //   m4  angle- and area-preserving optimisation, Eqs. (2)-(6), by greedy
@@ -106,6 +107,19 @@ struct FoldRemovalOptions {
   std::size_t stall_sweeps = 400;
 };
 
+/// The fallback of step m2 (not in the paper; mapping/surface/convex_embedding.cpp):
+/// when Eq. (1)'s sweeps stop with folded faces, a convex-combination
+/// (Tutte) embedding of the surface in the plane, carried onto the target by
+/// the inverse stereographic projection, fold-free by construction up to
+/// rounding and kept only when the exact census finds no folded face. Not
+/// tried with locked vertices, with a validator asked in m2, or on a target
+/// without a star centre.
+struct EmbeddingOptions {
+  bool enabled = true;
+  /// Outer faces tried, spread over the surface (farthest-point sampling).
+  std::size_t candidates = 8;
+};
+
 /// Step m3: Sederberg-Parry FFD around each landmark.
 struct FfdOptions {
   /// Lattice half-size: lattice_scale times the landmark's distance to its
@@ -146,10 +160,10 @@ struct AngleAreaOptions {
 
 /// What one stage did and the state it left, measured in one place.
 struct StageReport {
-  std::string name;    ///< "m1", "m2", "m3", "m2 after m3", "m4"
+  std::string name;    ///< "m1", "m2", "m2 embedding", "m3", "m2 after m3", "m4"
   std::string title;   ///< "SDM fit", ...
   double seconds = 0.0;
-  std::size_t iterations = 0;       ///< control points (m1), sweeps (m2, m4), FFD steps (m3)
+  std::size_t iterations = 0;       ///< control points (m1), sweeps (m2, m4), outer faces tried (m2 embedding), FFD steps (m3)
   std::size_t moves = 0;            ///< vertex moves applied
   std::size_t refused_fold = 0;     ///< moves refused by the foldover test
   std::size_t refused_validator = 0;///< moves refused by the caller's validator
@@ -167,6 +181,7 @@ struct MsdmOptions {
   std::uint64_t seed = 1;
   SdmOptions m1;
   FoldRemovalOptions m2;
+  EmbeddingOptions m2_embedding;
   FfdOptions m3;
   AngleAreaOptions m4;
   bool run_m4 = true;

@@ -54,6 +54,13 @@ void sdm_fit(const SurfaceMapProblem& problem, std::vector<Point3>& x, const Sdm
 void remove_foldovers(const SurfaceMapProblem& problem, std::vector<Point3>& x, const FoldRemovalOptions& options,
                       bool landmarks_fixed, StageReport& report);
 
+/// The fallback of m2: the surface afresh by a convex-combination embedding
+/// and the inverse stereographic projection, tried from several outer faces;
+/// x is replaced only by a candidate with no folded face (exact census), and
+/// report.converged says whether it was.
+void embed_convex(const SurfaceMapProblem& problem, std::vector<Point3>& x, const EmbeddingOptions& options,
+                  StageReport& report);
+
 /// m3: moves every landmark exactly onto its point by FFD steps; the other
 /// vertices inside each lattice follow and are projected back onto the target.
 void move_landmarks_ffd(const SurfaceMapProblem& problem, std::vector<Point3>& x, const FfdOptions& options,
