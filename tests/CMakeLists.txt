@@ -88,6 +88,7 @@ add_executable(test_mapping
   mapping/surface/fold_test.cpp
   mapping/surface/moving_point_grid.cpp
   mapping/surface/msdm.cpp
+  mapping/surface/convex_embedding.cpp
   mapping/volume/relaxation.cpp
   mapping/volume/correction.cpp
   mapping/volume/surface_correction.cpp
