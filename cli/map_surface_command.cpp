@@ -243,7 +243,10 @@ bool holds_surface(const SurfaceMesh& w, const SurfaceMesh& b, bool& identity) {
 
 std::string stage_line(const StageReport& r) {
   std::string s = r.name + " " + r.title + ": " + fmt("%.2f s", r.seconds) + ", " + std::to_string(r.iterations) +
-                  (r.name == "m1" ? " control points" : r.name == "m3" ? " FFD steps" : " sweeps") + ", " +
+                  (r.name == "m1"             ? " control points"
+                   : r.name == "m3"           ? " FFD steps"
+                   : r.name == "m2 embedding" ? " outer faces tried"
+                                              : " sweeps") + ", " +
                   std::to_string(r.folds.folded()) + " folded faces (" + (r.folds.exact ? "exact" : "approximate") +
                   "), r_angle " + fmt("%.1f%%", r.distortion.r_angle) + ", r_area " + fmt("%.1f%%", r.distortion.r_area);
   if (r.refused_fold) s += ", " + std::to_string(r.refused_fold) + " moves refused by the foldover test";
