@@ -95,6 +95,10 @@ struct VsdmOptions {
   /// Relative clearance kept between automatic inner targets and between
   /// them and the outer one.
   double inner_margin = 0.05;
+  /// v5: after the PCA targets are made to fit, each automatic one is moved
+  /// and resized so that the shell between it and the outer target has room
+  /// in proportion to the model's (fit_inner_targets_to_shell, issue 13).
+  bool inner_shell_fit = true;
   std::size_t preserving_sweeps = 12;  ///< v4 and v8 (most of the gain comes in the first ten)
   PreservingSearch preserving_search = PreservingSearch::Pattern;  ///< v4 and v8 (the paper's; Gradient lowers r_angle on the phantom)
   /// Threads (0: every core this process may use): the colour classes of

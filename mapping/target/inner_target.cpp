@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -137,6 +139,165 @@ PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const Ell
       rep.notes.push_back("inner target " + std::to_string(i) + " shrunk to " + std::to_string(rep.scale[i]) +
                           " of its fitted size to lie inside the outer target and apart from the others");
   if (!rep.ok) rep.notes.push_back("the inner targets could not be made to fit");
+  return rep;
+}
+
+ShellRoomFigures shell_room(const EllipsoidPose& target, const EllipsoidPose& outer, const ShellRoom& room) {
+  if (room.need.size() != room.points.size()) throw std::invalid_argument("shell_room: one need per point");
+  ShellRoomFigures f;
+  const double outer_volume = outer.axes[0] * outer.axes[1] * outer.axes[2];
+  f.structure = target.axes[0] * target.axes[1] * target.axes[2] / outer_volume / room.volume_share;
+  for (std::size_t i = 0; i < room.points.size(); ++i) {
+    if (!(room.need[i] > 0)) continue;  // on the outer surface: no shell above it
+    const Point3& p = room.points[i];
+    const double l = target.level(p);
+    if (!(l > 0)) continue;  // the centre itself lands nowhere in particular
+    Point3 q;
+    for (int k = 0; k < 3; ++k) q[k] = target.centre[k] + (p[k] - target.centre[k]) / l;
+    const double ratio = 3.0 * (1.0 - outer.level(q)) / room.need[i];
+    if (ratio < f.columns) {
+      f.columns = ratio;
+      f.thinnest = i;
+    }
+  }
+  return f;
+}
+
+std::vector<double> nearest_distances(const std::vector<Point3>& queries, const std::vector<Point3>& sites) {
+  if (sites.empty()) throw std::invalid_argument("nearest_distances: no sites");
+  std::vector<Point3> s = sites;
+  std::sort(s.begin(), s.end(), [](const Point3& a, const Point3& b) { return a[0] < b[0]; });
+  std::vector<double> out(queries.size());
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Point3& q = queries[i];
+    auto sq = [&](const Point3& a) {
+      const double dx = a[0] - q[0], dy = a[1] - q[1], dz = a[2] - q[2];
+      return dx * dx + dy * dy + dz * dz;
+    };
+    const std::size_t start = static_cast<std::size_t>(
+        std::lower_bound(s.begin(), s.end(), q[0], [](const Point3& a, double x) { return a[0] < x; }) - s.begin());
+    double best = INFINITY;
+    // Outwards in x from the query's place, until the x gap alone exceeds the best.
+    for (std::size_t j = start; j < s.size(); ++j) {
+      const double dx = s[j][0] - q[0];
+      if (dx * dx >= best) break;
+      best = std::min(best, sq(s[j]));
+    }
+    for (std::size_t j = start; j-- > 0;) {
+      const double dx = q[0] - s[j][0];
+      if (dx * dx >= best) break;
+      best = std::min(best, sq(s[j]));
+    }
+    out[i] = std::sqrt(best);
+  }
+  return out;
+}
+
+namespace {
+
+std::string fmt3(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+}  // namespace
+
+PlacementReport fit_inner_targets_to_shell(std::vector<EllipsoidPose>& inner, const EllipsoidPose& outer,
+                                           const std::vector<ShellRoom>& rooms, double margin,
+                                           const std::vector<std::uint8_t>& frozen) {
+  if (rooms.size() != inner.size()) throw std::invalid_argument("fit_inner_targets_to_shell: one room per inner target");
+  if (!frozen.empty() && frozen.size() != inner.size())
+    throw std::invalid_argument("fit_inner_targets_to_shell: frozen needs one entry per inner target");
+  PlacementReport rep;
+  rep.scale.assign(inner.size(), 1.0);
+  const double size = (outer.axes[0] + outer.axes[1] + outer.axes[2]) / 3.0;
+  const int max_evaluations = 3000;
+  for (std::size_t i = 0; i < inner.size(); ++i) {
+    if ((!frozen.empty() && frozen[i] != 0) || rooms[i].points.empty()) continue;
+    // The placement's rules, as place_inner_targets checks them.
+    auto fits = [&](const EllipsoidPose& e) {
+      if (max_level_in(e, outer) > 1.0 - margin) return false;
+      for (std::size_t j = 0; j < inner.size(); ++j)
+        if (j != i && (min_level_in(e, inner[j]) < 1.0 + margin || min_level_in(inner[j], e) < 1.0 + margin))
+          return false;
+      return true;
+    };
+    const EllipsoidPose start = inner[i];
+    if (!fits(start)) continue;  // place_inner_targets said so already
+    const ShellRoomFigures before = shell_room(start, outer, rooms[i]);
+    // x: the centre's shift in the target's own frame (its rows), in units of
+    // the outer target's size, and the log semi-axes.
+    std::array<double, 6> x{};
+    for (int k = 0; k < 3; ++k) x[3 + k] = std::log(start.axes[k]);
+    auto pose = [&](const std::array<double, 6>& y) {
+      EllipsoidPose e = start;
+      for (int k = 0; k < 3; ++k) {
+        for (int j = 0; j < 3; ++j) e.centre[j] += start.rotation[k][j] * y[k] * size;
+        e.axes[k] = std::exp(y[3 + k]);
+      }
+      return e;
+    };
+    // The directions of the search: each parameter alone; all three axes
+    // together (a uniform scaling); and a shift along an axis with that axis
+    // grown or shrunk (one end of the axis moves, the other stays), since at
+    // a kink of the max-min (the thinnest column on one side, the structure's
+    // share or a clearance on the other) no single parameter gains.
+    std::vector<std::array<double, 6>> dirs;
+    for (int k = 0; k < 6; ++k) {
+      std::array<double, 6> d{};
+      d[k] = 1;
+      dirs.push_back(d);
+    }
+    dirs.push_back({0, 0, 0, 1, 1, 1});
+    for (int k = 0; k < 3; ++k)
+      for (const double sign : {1.0, -1.0}) {
+        std::array<double, 6> d{};
+        d[k] = sign * start.axes[k] / size;
+        d[3 + k] = 1;
+        dirs.push_back(d);
+      }
+    double best = before.worst();
+    int evaluations = 0;
+    // Compass search: each direction both ways, the first strict gain taken;
+    // the step halves when none gains.
+    for (double step = 0.05; step >= 1e-3 && evaluations < max_evaluations;) {
+      bool gained = false;
+      for (std::size_t k = 0; k < dirs.size() && !gained && evaluations < max_evaluations; ++k)
+        for (const double sign : {1.0, -1.0}) {
+          std::array<double, 6> y = x;
+          for (int j = 0; j < 6; ++j) y[j] += sign * step * dirs[k][j];
+          const EllipsoidPose e = pose(y);
+          ++evaluations;
+          const double w = shell_room(e, outer, rooms[i]).worst();
+          if (w > best && fits(e)) {
+            best = w;
+            x = y;
+            gained = true;
+            break;
+          }
+        }
+      if (!gained) step *= 0.5;
+    }
+    if (!(best >= 1.01 * before.worst())) {
+      rep.notes.push_back("inner target " + std::to_string(i) + " kept: its shell room " + fmt3(before.worst()) +
+                          " (thinnest column " + fmt3(before.columns) + ", structure " + fmt3(before.structure) +
+                          ") rises by less than 1 % by moving or resizing it");
+      continue;
+    }
+    inner[i] = pose(x);
+    const ShellRoomFigures after = shell_room(inner[i], outer, rooms[i]);
+    double shift = 0;
+    for (int k = 0; k < 3; ++k) shift += (inner[i].centre[k] - start.centre[k]) * (inner[i].centre[k] - start.centre[k]);
+    rep.scale[i] = std::cbrt(inner[i].axes[0] * inner[i].axes[1] * inner[i].axes[2] /
+                             (start.axes[0] * start.axes[1] * start.axes[2]));
+    rep.notes.push_back("inner target " + std::to_string(i) + " fitted to the model's shell (" + std::to_string(evaluations) +
+                        " evaluations): centre moved by " + fmt3(std::sqrt(shift)) + ", semi-axes x " +
+                        fmt3(inner[i].axes[0] / start.axes[0]) + ", " + fmt3(inner[i].axes[1] / start.axes[1]) + ", " +
+                        fmt3(inner[i].axes[2] / start.axes[2]) + "; shell room (volume-share ratios) thinnest column " +
+                        fmt3(before.columns) + " -> " + fmt3(after.columns) + ", structure " + fmt3(before.structure) +
+                        " -> " + fmt3(after.structure));
+  }
   return rep;
 }
 

@@ -12,6 +12,8 @@
 // certificate checks each mapped IMS against its own and the other targets.
 
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -57,5 +59,57 @@ struct PlacementReport {
 /// false and a note saying which.
 PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const EllipsoidPose& outer, double margin = 0.05,
                                     const std::vector<std::uint8_t>& frozen = {});
+
+/// The model's shell around one inner structure, as v5 sees it (issue 13):
+/// the room a target must leave between the structure and the outer surface.
+struct ShellRoom {
+  std::vector<Point3> points;  ///< the IMS vertices as mapped by v1-v4 (target coordinates)
+  /// Per point: its distance to the model's outer surface times S / V (the
+  /// model's outer area over its volume), so the thickness of the shell above
+  /// it in units of the model's volume-to-surface ratio; 0 for a point on the
+  /// outer surface (no shell: not counted).
+  std::vector<double> need;
+  double volume_share = 0;  ///< the structure's share of the model's volume, > 0
+};
+
+/// How much room a target leaves, as volume-share ratios (1: the model's).
+/// A column of the shell above an IMS point p has, in the model, a share of
+/// the volume of about A d / V (A its area on the outer surface, d its
+/// thickness); with the outer surface mapped area-share preserving (m4),
+/// the same column in the target has A' g / V' with A' / S' = A / S, so its
+/// ratio is g (S' / V') / (d S / V) = 3 g / need in the outer target's
+/// normalised frame (the unit ball, where S' / V' = 3 and affine maps keep
+/// volume shares). g is the level gap 1 - level_outer(q) at the point q where
+/// p lands on the target, its central projection from the target's centre
+/// (where mSDM's placement takes it, up to m4).
+struct ShellRoomFigures {
+  double columns = INFINITY;       ///< the smallest column ratio 3 g / need
+  std::size_t thinnest = SIZE_MAX; ///< the point of that column
+  double structure = 0;            ///< (target volume / outer volume) / volume_share
+  double worst() const { return columns < structure ? columns : structure; }
+};
+ShellRoomFigures shell_room(const EllipsoidPose& target, const EllipsoidPose& outer, const ShellRoom& room);
+
+/// The distance from each query to its nearest site (binary64; sites not
+/// empty, std::invalid_argument otherwise). A sweep over the sites sorted by
+/// x: exact nearest neighbours, deterministic.
+std::vector<double> nearest_distances(const std::vector<Point3>& queries, const std::vector<Point3>& sites);
+
+/// Fits each automatic inner target to the model's shell (issue 13): from a
+/// placement that fits (place_inner_targets' output), a deterministic
+/// pattern search over the centre and the three semi-axes (the pose's
+/// directions kept, so mSDM places the IMS as before) maximises the worst
+/// of shell_room (the thinnest column and the structure's own share), keeping
+/// the target inside `outer` and apart from the others with the relative
+/// clearance `margin` (the checks of place_inner_targets). Steps from 5 % of
+/// the outer target's mean semi-axis down to 0.1 %, at most 3000 evaluations
+/// per target; a target is changed only when its worst ratio rises by at
+/// least 1 % (a well-placed target is left as it is). rooms: one per inner
+/// target (an empty `points` leaves that target alone); frozen as for
+/// place_inner_targets. The notes say what moved and the figures before and
+/// after.
+PlacementReport fit_inner_targets_to_shell(std::vector<EllipsoidPose>& inner, const EllipsoidPose& outer,
+                                           const std::vector<ShellRoom>& rooms, double margin = 0.05,
+                                           const std::vector<std::uint8_t>& frozen = {});
 
 }  // namespace vsdm
