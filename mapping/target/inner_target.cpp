@@ -225,6 +225,34 @@ PlacementReport fit_inner_targets_to_shell(std::vector<EllipsoidPose>& inner, co
     };
     const EllipsoidPose start = inner[i];
     if (!fits(start)) continue;  // place_inner_targets said so already
+    // The column estimate is a thin shell's: for a ball's column of need n
+    // the exact share is 1 - (1 - n / 3)^3, within 20 % of n up to n = 0.5.
+    // A structure whose columns are mostly thicker lies deep inside the
+    // organ (the putamina of a brain: median need 1.1-1.2), and its room is
+    // all around it, not a shell: it keeps its target.
+    std::vector<double> needs;
+    for (const double n : rooms[i].need)
+      if (n > 0) needs.push_back(n);
+    if (needs.empty()) continue;
+    std::nth_element(needs.begin(), needs.begin() + static_cast<std::ptrdiff_t>(needs.size() / 2), needs.end());
+    const double median_need = needs[needs.size() / 2];
+    if (median_need > 0.5) {
+      rep.notes.push_back("inner target " + std::to_string(i) + " kept: its structure lies deep inside (median shell " +
+                          fmt3(median_need) + " > 0.5 volume-to-surface ratios), not under a thin shell");
+      continue;
+    }
+    // mSDM maps the IMS from where it lies among its tets (v5): the target
+    // stays near its placement, its centre within a quarter of its smallest
+    // semi-axis and each semi-axis within a factor 1.5.
+    const double max_shift = 0.25 * std::min({start.axes[0], start.axes[1], start.axes[2]});
+    auto near_start = [&](const EllipsoidPose& e) {
+      double shift = 0;
+      for (int k = 0; k < 3; ++k) {
+        shift += (e.centre[k] - start.centre[k]) * (e.centre[k] - start.centre[k]);
+        if (!(e.axes[k] <= 1.5 * start.axes[k] && e.axes[k] >= start.axes[k] / 1.5)) return false;
+      }
+      return shift <= max_shift * max_shift;
+    };
     const ShellRoomFigures before = shell_room(start, outer, rooms[i]);
     // x: the centre's shift in the target's own frame (its rows), in units of
     // the outer target's size, and the log semi-axes.
@@ -270,7 +298,7 @@ PlacementReport fit_inner_targets_to_shell(std::vector<EllipsoidPose>& inner, co
           const EllipsoidPose e = pose(y);
           ++evaluations;
           const double w = shell_room(e, outer, rooms[i]).worst();
-          if (w > best && fits(e)) {
+          if (w > best && near_start(e) && fits(e)) {
             best = w;
             x = y;
             gained = true;

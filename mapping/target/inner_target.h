@@ -7,9 +7,13 @@
 // points spread over an ellipsoid's surface along a semi-axis a is a^2/3),
 // so the LT covers the mapped IMS. The LTs are then kept inside the outer
 // target and disjoint from one another, shrinking them about their centres
-// (and pulling them towards the outer centre) where needed; what changed
-// is reported. Binary64 throughout: the placement is a proposal; the final
-// certificate checks each mapped IMS against its own and the other targets.
+// (and pulling them towards the outer centre) where needed, and then moved
+// and resized so that the shell between each LT and the outer target has
+// room in proportion to the model's shell (issue 13: v1-v4 leave the IMS
+// where the PCA target's shell is thin in places the model's is not, and
+// the tets there end flat); what changed is reported. Binary64 throughout:
+// the placement is a proposal; the final certificate checks each mapped IMS
+// against its own and the other targets.
 
 #include <array>
 #include <cmath>
@@ -103,8 +107,12 @@ std::vector<double> nearest_distances(const std::vector<Point3>& queries, const 
 /// the target inside `outer` and apart from the others with the relative
 /// clearance `margin` (the checks of place_inner_targets). Steps from 5 % of
 /// the outer target's mean semi-axis down to 0.1 %, at most 3000 evaluations
-/// per target; a target is changed only when its worst ratio rises by at
-/// least 1 % (a well-placed target is left as it is). rooms: one per inner
+/// per target; the centre moves by at most a quarter of the smallest
+/// semi-axis and each semi-axis by a factor of at most 1.5; a target is
+/// changed only when its worst ratio rises by at least 1 % (a well-placed
+/// target is left as it is), and a structure whose median need is above 0.5
+/// (deep inside the organ, where the thin-shell estimate fails) keeps its
+/// target. rooms: one per inner
 /// target (an empty `points` leaves that target alone); frozen as for
 /// place_inner_targets. The notes say what moved and the figures before and
 /// after.

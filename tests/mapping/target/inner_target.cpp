@@ -187,11 +187,11 @@ TEST_CASE("shell_room on hand-computed spheres", "[inner_target]") {
 // largest semi-axis of at least V^(1/3), so some surface point is at least
 // V^(1/3) from the outer centre when centred and farther when not; its
 // column ratio is at most 3 (1 - V^(1/3)) / n, its structure ratio V / s.
-// With n = 0.6 and s = 0.512 both are 1 at the centred sphere of radius 0.8,
+// With n = 0.3 and s = 0.729 both are 1 at the centred sphere of radius 0.9,
 // and no ellipsoid does better than min = 1.
 TEST_CASE("fit_inner_targets_to_shell finds the hand-computed optimum from an off-centre start", "[inner_target]") {
   const vsdm::EllipsoidPose outer = sphere(1);
-  const vsdm::ShellRoom room = uniform_room(0.6, 0.512, {0.15, 0.05, -0.1});
+  const vsdm::ShellRoom room = uniform_room(0.3, 0.729, {0.06, 0.02, -0.04});
   // PCA of the cloud, then the old placement: shrunk about its centre.
   std::vector<vsdm::EllipsoidPose> in{vsdm::fit_ellipsoid_pca(room.points)};
   const vsdm::PlacementReport placed = vsdm::place_inner_targets(in, outer, 0.05);
@@ -204,7 +204,7 @@ TEST_CASE("fit_inner_targets_to_shell finds the hand-computed optimum from an of
   CHECK(f.worst() <= 1.0 + 2e-3);  // the bound above (landing points dense within 1e-3)
   for (int k = 0; k < 3; ++k) {
     CHECK(in[0].centre[k] == Approx(0).margin(0.02));
-    CHECK(in[0].axes[k] == Approx(0.8).epsilon(0.03));
+    CHECK(in[0].axes[k] == Approx(0.9).epsilon(0.03));
   }
   REQUIRE(r.notes.size() == 1);
   CHECK(r.notes[0].find("fitted to the model's shell") != std::string::npos);
@@ -212,31 +212,31 @@ TEST_CASE("fit_inner_targets_to_shell finds the hand-computed optimum from an of
 }
 
 TEST_CASE("fit_inner_targets_to_shell moves a target towards the thick side of the shell", "[inner_target]") {
-  // The model's shell is three times thicker on the +x side than on the -x
-  // side: need 3 g(u), g the gaps of a sphere of radius 0.7 centred at
-  // (-0.15, 0, 0) (0.45 towards +x, 0.15 towards -x), the structure's share
-  // 0.7^3, and the points (as v4 left them) 1.2 times as far from that centre.
-  // That sphere has every ratio 1 (hand-computed: each point lands where its
-  // need was taken); the fit, started at the centre, must move the target
-  // towards -x, where the model's shell is thin.
+  // The model's shell is twice as thick on the +x side as on the -x side:
+  // need 3 g(u), g the gaps of a sphere of radius 0.85 centred at
+  // (-0.05, 0, 0) (0.2 towards +x, 0.1 towards -x), the structure's share
+  // 0.85^3, and the points (as v4 left them) 1.1 times as far from that
+  // centre. That sphere has every ratio 1 (hand-computed: each point lands
+  // where its need was taken); the fit, started at the centre, must move the
+  // target towards -x, where the model's shell is thin.
   const vsdm::EllipsoidPose outer = sphere(1);
-  const vsdm::EllipsoidPose best = sphere(0.7, {-0.15, 0, 0});
+  const vsdm::EllipsoidPose best = sphere(0.85, {-0.05, 0, 0});
   vsdm::ShellRoom room;
   for (const vsdm::Point3& u : spiral(3000)) {
-    const vsdm::Point3 q{best.centre[0] + 0.7 * u[0], 0.7 * u[1], 0.7 * u[2]};
-    room.points.push_back({best.centre[0] + 0.84 * u[0], 0.84 * u[1], 0.84 * u[2]});
+    const vsdm::Point3 q{best.centre[0] + 0.85 * u[0], 0.85 * u[1], 0.85 * u[2]};
+    room.points.push_back({best.centre[0] + 0.935 * u[0], 0.935 * u[1], 0.935 * u[2]});
     room.need.push_back(3 * (1 - std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2])));
   }
-  room.volume_share = 0.343;
+  room.volume_share = 0.85 * 0.85 * 0.85;
   const vsdm::ShellRoomFigures at_best = vsdm::shell_room(best, outer, room);
   CHECK(at_best.columns == Approx(1).epsilon(1e-9));
   CHECK(at_best.structure == Approx(1).epsilon(1e-9));
-  std::vector<vsdm::EllipsoidPose> in{sphere(0.7)};
-  CHECK(vsdm::shell_room(in[0], outer, room).worst() < 0.75);
+  std::vector<vsdm::EllipsoidPose> in{sphere(0.85)};
+  CHECK(vsdm::shell_room(in[0], outer, room).worst() < 0.8);
   vsdm::fit_inner_targets_to_shell(in, outer, {room}, 0.05);
   const vsdm::ShellRoomFigures f = vsdm::shell_room(in[0], outer, room);
   CHECK(f.worst() > 0.95);
-  CHECK(in[0].centre[0] < -0.1);
+  CHECK(in[0].centre[0] < -0.03);
   // No nearby pose (random steps in all six parameters, not only the
   // search's coordinate steps) is better by more than 1 %.
   std::mt19937_64 rng(3);
@@ -291,14 +291,23 @@ TEST_CASE("fit_inner_targets_to_shell keeps targets inside the outer one and apa
 
 TEST_CASE("fit_inner_targets_to_shell leaves well-placed and given targets alone", "[inner_target]") {
   const vsdm::EllipsoidPose outer = sphere(1);
-  const vsdm::ShellRoom room = uniform_room(0.6, 0.512, {0.1, 0, 0});
-  std::vector<vsdm::EllipsoidPose> in{sphere(0.8)};  // the hand optimum above
+  const vsdm::ShellRoom room = uniform_room(0.3, 0.729, {0.1, 0, 0});
+  std::vector<vsdm::EllipsoidPose> in{sphere(0.9)};  // the hand optimum above
   const vsdm::PlacementReport r = vsdm::fit_inner_targets_to_shell(in, outer, {room}, 0.05);
   CHECK(in[0].centre == vsdm::Point3{0, 0, 0});
-  CHECK(in[0].axes == std::array<double, 3>{0.8, 0.8, 0.8});
+  CHECK(in[0].axes == std::array<double, 3>{0.9, 0.9, 0.9});
   CHECK(r.scale[0] == 1.0);
   REQUIRE(r.notes.size() == 1);
   CHECK(r.notes[0].find("kept") != std::string::npos);
+  CHECK(r.notes[0].find("deep") == std::string::npos);
+  // A structure deep inside (median need 0.6 > 0.5) keeps even a badly
+  // placed target: the thin-shell estimate does not hold there.
+  std::vector<vsdm::EllipsoidPose> deep{sphere(0.5, {0.3, 0, 0})};
+  const vsdm::PlacementReport rd = vsdm::fit_inner_targets_to_shell(deep, outer, {uniform_room(0.6, 0.1, {0.3, 0, 0})}, 0.05);
+  CHECK(deep[0].centre == vsdm::Point3{0.3, 0, 0});
+  CHECK(deep[0].axes == std::array<double, 3>{0.5, 0.5, 0.5});
+  REQUIRE(rd.notes.size() == 1);
+  CHECK(rd.notes[0].find("deep") != std::string::npos);
   // Given (frozen) and room-less targets never change, however badly placed.
   std::vector<vsdm::EllipsoidPose> bad{sphere(0.5, {0.3, 0, 0}), sphere(0.2, {-0.6, 0, 0})};
   const std::vector<vsdm::EllipsoidPose> was = bad;
