@@ -543,11 +543,8 @@ void Pipeline::v5(std::size_t attempt) {
   const std::size_t n = spec_.inner.size();
   std::vector<EllipsoidPose> poses(n);
   std::vector<std::uint8_t> frozen(n, 0);
-  struct Room {
-    std::vector<std::int32_t> vertices;
-    ShellRoom room;
-  };
-  std::vector<Room> rooms(n);
+  std::vector<std::vector<std::int32_t>> ims_vertices(n);  // for the shell fit
+  std::vector<std::vector<Point3>> ims_points(n);
   for (std::size_t k = 0; k < n; ++k) {
     if (!spec_.inner[k].automatic) {
       poses[k] = spec_.inner[k].pose;
@@ -561,14 +558,14 @@ void Pipeline::v5(std::size_t attempt) {
         if (!seen[v]) {
           seen[v] = 1;
           pts.push_back(r_.mapped.points[v]);
-          if (opt_.inner_shell_fit) rooms[k].vertices.push_back(v);
+          ims_vertices[k].push_back(v);
         }
     poses[k] = fit_ellipsoid_pca(pts);
     st.notes.push_back("LT " + std::to_string(k) + " (labels " + label_text(spec_.inner[k].labels) +
                        "): PCA of " + std::to_string(pts.size()) + " IMS vertices, centre " +
                        point_text(poses[k].centre) + ", semi-axes " + fmt(poses[k].axes[0]) + ", " +
                        fmt(poses[k].axes[1]) + ", " + fmt(poses[k].axes[2]));
-    rooms[k].room.points = std::move(pts);
+    ims_points[k] = std::move(pts);
   }
   EllipsoidPose outer = spec_.outer;
   if (spec_.sphere) outer.rotation = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
@@ -578,44 +575,11 @@ void Pipeline::v5(std::size_t attempt) {
   if (!pl.ok) throw VsdmInputError("the inner targets do not fit: " + (pl.notes.empty() ? std::string() : pl.notes.back()));
   if (opt_.inner_shell_fit && n > 0) {
     // The model's shell (issue 13): each IMS vertex's distance to the
-    // model's outer surface (its nearest OMS vertex), in units of the
-    // model's volume-to-surface ratio, and each structure's volume share.
-    std::vector<Point3> oms_points;
-    for (std::size_t v = 0; v < oms_.size(); ++v)
-      if (oms_[v]) oms_points.push_back(aligned_.points[v]);
-    double area = 0, volume = 0;
-    for (const Triangle& t : oms_tris_) {
-      const Point3 &a = aligned_.points[t[0]], &b = aligned_.points[t[1]], &c = aligned_.points[t[2]];
-      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-      const double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
-      area += 0.5 * std::sqrt(x * x + y * y + z * z);
-    }
-    std::vector<double> tet_volume(aligned_.tets.size());
-    for (std::size_t t = 0; t < aligned_.tets.size(); ++t) {
-      const Point3 &a = aligned_.points[aligned_.tets[t][0]], &b = aligned_.points[aligned_.tets[t][1]],
-                   &c = aligned_.points[aligned_.tets[t][2]], &d = aligned_.points[aligned_.tets[t][3]];
-      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
-                   w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-      tet_volume[t] = std::fabs(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-                                u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
-      volume += tet_volume[t];
-    }
+    // model's outer surface, and each structure's share of the volume.
     std::vector<ShellRoom> shell(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      if (frozen[k]) continue;
-      std::vector<Point3> model_points;
-      for (const std::int32_t v : rooms[k].vertices) model_points.push_back(aligned_.points[v]);
-      const std::vector<double> d = nearest_distances(model_points, oms_points);
-      shell[k].points = rooms[k].room.points;
-      for (std::size_t i = 0; i < d.size(); ++i)
-        shell[k].need.push_back(oms_[rooms[k].vertices[i]] ? 0.0 : d[i] * area / volume);
-      double inside = 0;
-      for (std::size_t t = 0; t < aligned_.tets.size(); ++t)
-        if (std::find(spec_.inner[k].labels.begin(), spec_.inner[k].labels.end(), aligned_.labels[t]) !=
-            spec_.inner[k].labels.end())
-          inside += tet_volume[t];
-      shell[k].volume_share = inside / volume;
-    }
+    for (std::size_t k = 0; k < n; ++k)
+      if (!frozen[k])
+        shell[k] = model_shell_room(aligned_, oms_tris_, ims_vertices[k], spec_.inner[k].labels, ims_points[k]);
     const PlacementReport fit = fit_inner_targets_to_shell(poses, outer, shell, opt_.inner_margin, frozen);
     for (const std::string& s : fit.notes) st.notes.push_back(s);
     r_.placement_notes.insert(r_.placement_notes.end(), fit.notes.begin(), fit.notes.end());

@@ -142,6 +142,44 @@ PlacementReport place_inner_targets(std::vector<EllipsoidPose>& inner, const Ell
   return rep;
 }
 
+ShellRoom model_shell_room(const TetMesh& model, const std::vector<std::array<std::int32_t, 3>>& outer,
+                           const std::vector<std::int32_t>& ims, const std::vector<std::int32_t>& labels,
+                           const std::vector<Point3>& mapped) {
+  if (ims.size() != mapped.size()) throw std::invalid_argument("model_shell_room: one mapped position per IMS vertex");
+  if (outer.empty()) throw std::invalid_argument("model_shell_room: no outer surface");
+  const std::vector<Point3>& x = model.points;
+  auto sub = [](const Point3& a, const Point3& b) { return Point3{a[0] - b[0], a[1] - b[1], a[2] - b[2]}; };
+  auto cross = [](const Point3& u, const Point3& w) {
+    return Point3{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+  };
+  double area = 0;
+  std::vector<std::uint8_t> on_outer(x.size(), 0);
+  for (const auto& t : outer) {
+    const Point3 c = cross(sub(x[t[1]], x[t[0]]), sub(x[t[2]], x[t[0]]));
+    area += 0.5 * std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    for (const std::int32_t v : t) on_outer[v] = 1;
+  }
+  double volume = 0, inside = 0;
+  for (std::size_t t = 0; t < model.tets.size(); ++t) {
+    const Tet& k = model.tets[t];
+    const Point3 c = cross(sub(x[k[2]], x[k[0]]), sub(x[k[3]], x[k[0]]));
+    const Point3 u = sub(x[k[1]], x[k[0]]);
+    const double v = std::fabs(u[0] * c[0] + u[1] * c[1] + u[2] * c[2]) / 6.0;
+    volume += v;
+    if (std::find(labels.begin(), labels.end(), model.labels[t]) != labels.end()) inside += v;
+  }
+  std::vector<Point3> sites, queries;
+  for (std::size_t v = 0; v < x.size(); ++v)
+    if (on_outer[v]) sites.push_back(x[v]);
+  for (const std::int32_t v : ims) queries.push_back(x[v]);
+  const std::vector<double> d = nearest_distances(queries, sites);
+  ShellRoom room;
+  room.points = mapped;
+  for (std::size_t i = 0; i < ims.size(); ++i) room.need.push_back(on_outer[ims[i]] ? 0.0 : d[i] * area / volume);
+  room.volume_share = inside / volume;
+  return room;
+}
+
 ShellRoomFigures shell_room(const EllipsoidPose& target, const EllipsoidPose& outer, const ShellRoom& room) {
   if (room.need.size() != room.points.size()) throw std::invalid_argument("shell_room: one need per point");
   ShellRoomFigures f;

@@ -76,6 +76,18 @@ struct ShellRoom {
   double volume_share = 0;  ///< the structure's share of the model's volume, > 0
 };
 
+/// The shell room of one structure of `model` (step v5, in the model's own
+/// coordinates: the need is scale invariant): for each IMS vertex ims[i]
+/// (model vertex ids) at its mapped position mapped[i], need = its distance
+/// to the nearest vertex of the outer surface `outer` (triangles of model
+/// vertex ids) times S / V (the outer surface's area, the tets' volume); 0
+/// for a vertex of the outer surface. volume_share: the share of the volume
+/// in tets with a label of `labels`. std::invalid_argument when ims and
+/// mapped differ in size or `outer` is empty.
+ShellRoom model_shell_room(const TetMesh& model, const std::vector<std::array<std::int32_t, 3>>& outer,
+                           const std::vector<std::int32_t>& ims, const std::vector<std::int32_t>& labels,
+                           const std::vector<Point3>& mapped);
+
 /// How much room a target leaves, as volume-share ratios (1: the model's).
 /// A column of the shell above an IMS point p has, in the model, a share of
 /// the volume of about A d / V (A its area on the outer surface, d its

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <random>
 
+#include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/topology.h"
+
 #include <catch2/catch.hpp>
 
 TEST_CASE("PCA recovers a rotated ellipsoid from its surface points", "[inner_target]") {
@@ -317,4 +320,47 @@ TEST_CASE("fit_inner_targets_to_shell leaves well-placed and given targets alone
     CHECK(bad[k].axes == was[k].axes);
   }
   CHECK_THROWS_AS(vsdm::fit_inner_targets_to_shell(bad, outer, {room}, 0.05), std::invalid_argument);
+}
+
+TEST_CASE("model_shell_room on a cube with a cube inside", "[inner_target]") {
+  // The unit cube in 4 x 4 x 4 cells, the middle 2 x 2 x 2 labelled 2: the
+  // outer area 6, the volume 1 (S / V = 6), the structure's share 8 / 64,
+  // and every vertex of the inner block's surface a quarter from the
+  // nearest outer-surface vertex: need 0.25 * 6 = 1.5.
+  vsdm::CubeMeshOptions o;
+  o.n = 4;
+  vsdm::TetMesh m = vsdm::make_cube_mesh(o);
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    vsdm::Point3 c{0, 0, 0};
+    for (const std::int32_t v : m.tets[t])
+      for (int k = 0; k < 3; ++k) c[k] += 0.25 * m.points[v][k];
+    const bool in = c[0] > 0.25 && c[0] < 0.75 && c[1] > 0.25 && c[1] < 0.75 && c[2] > 0.25 && c[2] < 0.75;
+    m.labels[t] = in ? 2 : 1;
+  }
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  std::vector<std::int32_t> ims;
+  std::vector<vsdm::Point3> mapped;
+  for (std::size_t v = 0; v < m.points.size(); ++v) {
+    const vsdm::Point3& p = m.points[v];
+    bool in_block = true, on_face = false;
+    for (int k = 0; k < 3; ++k) {
+      in_block = in_block && p[k] > 0.2 && p[k] < 0.8;
+      on_face = on_face || std::fabs(p[k] - 0.25) < 1e-12 || std::fabs(p[k] - 0.75) < 1e-12;
+    }
+    if (in_block && on_face) {
+      ims.push_back(static_cast<std::int32_t>(v));
+      mapped.push_back({p[0] * 2, p[1] * 2, p[2] * 2});
+    }
+  }
+  REQUIRE(ims.size() == 26);  // the 3 x 3 x 3 block's surface vertices
+  ims.push_back(0);           // a vertex of the outer surface: need 0
+  mapped.push_back({0, 0, 0});
+  const vsdm::ShellRoom r = vsdm::model_shell_room(m, topo.boundary_triangles(), ims, {2}, mapped);
+  REQUIRE(r.need.size() == ims.size());
+  for (std::size_t i = 0; i + 1 < ims.size(); ++i) CHECK(r.need[i] == Approx(1.5).epsilon(1e-12));
+  CHECK(r.need.back() == 0.0);
+  CHECK(r.volume_share == Approx(0.125).epsilon(1e-12));
+  CHECK(r.points == mapped);
+  CHECK_THROWS_AS(vsdm::model_shell_room(m, {}, ims, {2}, mapped), std::invalid_argument);
+  CHECK_THROWS_AS(vsdm::model_shell_room(m, topo.boundary_triangles(), ims, {2}, {}), std::invalid_argument);
 }
