@@ -543,6 +543,8 @@ void Pipeline::v5(std::size_t attempt) {
   const std::size_t n = spec_.inner.size();
   std::vector<EllipsoidPose> poses(n);
   std::vector<std::uint8_t> frozen(n, 0);
+  std::vector<std::vector<std::int32_t>> ims_vertices(n);  // for the shell fit
+  std::vector<std::vector<Point3>> ims_points(n);
   for (std::size_t k = 0; k < n; ++k) {
     if (!spec_.inner[k].automatic) {
       poses[k] = spec_.inner[k].pose;
@@ -556,12 +558,14 @@ void Pipeline::v5(std::size_t attempt) {
         if (!seen[v]) {
           seen[v] = 1;
           pts.push_back(r_.mapped.points[v]);
+          ims_vertices[k].push_back(v);
         }
     poses[k] = fit_ellipsoid_pca(pts);
     st.notes.push_back("LT " + std::to_string(k) + " (labels " + label_text(spec_.inner[k].labels) +
                        "): PCA of " + std::to_string(pts.size()) + " IMS vertices, centre " +
                        point_text(poses[k].centre) + ", semi-axes " + fmt(poses[k].axes[0]) + ", " +
                        fmt(poses[k].axes[1]) + ", " + fmt(poses[k].axes[2]));
+    ims_points[k] = std::move(pts);
   }
   EllipsoidPose outer = spec_.outer;
   if (spec_.sphere) outer.rotation = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
@@ -569,6 +573,17 @@ void Pipeline::v5(std::size_t attempt) {
   for (const std::string& s : pl.notes) st.notes.push_back(s);
   r_.placement_notes = pl.notes;
   if (!pl.ok) throw VsdmInputError("the inner targets do not fit: " + (pl.notes.empty() ? std::string() : pl.notes.back()));
+  if (opt_.inner_shell_fit && n > 0) {
+    // The model's shell (issue 13): each IMS vertex's distance to the
+    // model's outer surface, and each structure's share of the volume.
+    std::vector<ShellRoom> shell(n);
+    for (std::size_t k = 0; k < n; ++k)
+      if (!frozen[k])
+        shell[k] = model_shell_room(aligned_, oms_tris_, ims_vertices[k], spec_.inner[k].labels, ims_points[k]);
+    const PlacementReport fit = fit_inner_targets_to_shell(poses, outer, shell, opt_.inner_margin, frozen);
+    for (const std::string& s : fit.notes) st.notes.push_back(s);
+    r_.placement_notes.insert(r_.placement_notes.end(), fit.notes.begin(), fit.notes.end());
+  }
   r_.inner_targets = poses;
   for (const EllipsoidPose& p : poses) inner_.push_back(make_ellipsoid_target(p));
 
