@@ -95,6 +95,7 @@ add_executable(test_mapping
   mapping/volume/jam_breaker.cpp
   mapping/volume/preserving_map.cpp
   mapping/volume/quality_optimization.cpp
+  mapping/volume/ball_distortion.cpp
   mapping/metrics/volume_distortion.cpp
   mapping/metrics/face_angles.cpp
   mapping/metrics/surface_distance.cpp

@@ -709,23 +709,7 @@ void Pipeline::v9() {
   };
   const QualityOptimizationReport qr = optimize_quality(r_.mapped, aligned_, topo_, surfaces, qo);
   st.moves = qr.free_moves + qr.surface_moves;
-  st.notes.push_back(std::to_string(qr.passes) + " passes, " + std::to_string(qr.visits) + " visits, " +
-                     std::to_string(qr.free_moves) + " free and " + std::to_string(qr.surface_moves) +
-                     " surface moves (best trials refused: " + std::to_string(qr.refused_sign) + " by the exact sign, " +
-                     std::to_string(qr.refused_fold) + " by the fold test, " + std::to_string(qr.refused_off_target) +
-                     " off target)" +
-                     (qr.pass_extensions ? "; the pass budget grew " + std::to_string(qr.pass_extensions) + " times" : "") +
-                     (qr.budget_exhausted ? "; the work budget ran out" : "") + "; " +
-                     std::to_string(qr.polish_sweeps) + " polish sweeps (" + std::to_string(qr.guarded_sweeps) +
-                     " guarding a figure below v8's), " + std::to_string(qr.polish_moves) + " moves" +
-                     (qr.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""));
-  st.notes.push_back("smallest tet score " + fmt(qr.before.min_tet_score) + " -> " + fmt(qr.after.min_tet_score) +
-                     ", triangle score " + fmt(qr.before.min_triangle_score) + " -> " + fmt(qr.after.min_triangle_score) +
-                     " (1 = at the floors); below the floors: " + std::to_string(qr.before.tets_below_floor) + " -> " +
-                     std::to_string(qr.after.tets_below_floor) + " tets, " +
-                     std::to_string(qr.before.triangles_below_floor) + " -> " +
-                     std::to_string(qr.after.triangles_below_floor) + " triangles; " +
-                     std::to_string(qr.raised_tets.size()) + " tets raised above them");
+  for (const std::string& note : quality_notes(qr)) st.notes.push_back(note);
   // Every move kept the certificate's conditions; the whole certificate
   // is checked again all the same, and v9 is undone if it cost it.
   if (certified_before && !certifies_in_memory()) {

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <sstream>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,7 @@
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/metrics/volume_distortion.h"
 #include "mapping/target/tangent_basis.h"
+#include "mapping/volume/ball_distortion.h"
 
 namespace vsdm {
 namespace {
@@ -103,7 +105,6 @@ class Optimizer {
     double distortion;  // ball_distortion there
     bool raises;        // leximin above the current ball's
   };
-  struct DistortionCache;
   // A visit's working memory: one per chunk of a colour class, so that
   // concurrent visits share nothing but the mesh (each its own star).
   struct Scratch;
@@ -181,100 +182,19 @@ class Optimizer {
     return true;
   }
 
-  // The distortion of v's ball as Table 1 counts it: per tet, a smooth step
-  // S(x) = 1 / (1 + exp(-8 (x - 1))) of its mean face-angle error over
-  // r_angle's threshold 0.3 pi / 3, plus S of its volume-share error over
-  // r_vol's threshold 0.3 / N (mapping/metrics/volume_distortion.h): about
-  // the number of the ball's tets that fail the two thresholds. A
-  // tie-breaker between trials of equal scores, and what the polish lowers.
-  // (A linear sum of the errors, like E_v, lowered r_vol on the brain: it
-  // spends its moves on tets far over the threshold, which count once.)
-  static double over_threshold(double x) { return 1.0 / (1.0 + std::exp(-8.0 * (x - 1.0))); }
-
-  // What ball_distortion needs that v's trials do not change, per tet of
-  // v's ball (in one_ball order): the model's face angles, and the angle
-  // error term of the face opposite v (v's moves leave that face alone).
-  struct DistortionCache {
-    struct TetTerms {
-      double model[4][3];
-      double opposite_err;
-      int at;  // v's local index: kFaceOpposite[at] is the face opposite v
-    };
-    std::vector<TetTerms> tets;
-  };
+  // The distortion of v's ball as Table 1 counts it (ball_distortion.h):
+  // a tie-breaker between trials of equal scores, and what the polish lowers.
+  using DistortionCache = BallDistortionCache;
   struct Scratch {
     std::vector<double> cur, trial, cur_in_order;
     std::vector<Point3> pts;
     std::vector<Candidate> cands;
     DistortionCache distortion;
   };
-
-  void cache_distortion(std::int32_t v, DistortionCache& c) const {
-    c.tets.clear();
-    for (const std::int32_t t : topo_.one_ball(v)) {
-      const Tet& k = m_.tets[t];
-      DistortionCache::TetTerms x;
-      x.at = 0;
-      while (k[x.at] != v) ++x.at;
-      for (int f = 0; f < 4; ++f) {
-        const int* q = kFaceOpposite[f];
-        fast_angles(model_.points[k[q[0]]], model_.points[k[q[1]]], model_.points[k[q[2]]], x.model[f]);
-      }
-      const int* q = kFaceOpposite[x.at];
-      double b[3];
-      fast_angles(m_.points[k[q[0]]], m_.points[k[q[1]]], m_.points[k[q[2]]], b);
-      const double* a = x.model[x.at];
-      x.opposite_err = std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]) + std::fabs(b[2] - a[2]);
-      c.tets.push_back(x);
-    }
-  }
-
-  // With the cache of v's ball (cache_distortion at any position of v):
-  // the same bits as computing every face anew, at 3/8 of the atan2. The
-  // terms are not negative, so the partial sums never fall: once one
-  // reaches `bound` it is returned (the whole is at least that much).
-  // With `parts`, also its angle and volume terms apart (parts[0], parts[1]).
+  void cache_distortion(std::int32_t v, DistortionCache& c) const { cache_ball_distortion(m_, model_, topo_, v, c); }
   double ball_distortion(std::int32_t v, const DistortionCache& c, double bound = INFINITY,
                          double* parts = nullptr) const {
-    const double angle_unit = 0.3 * 3.14159265358979323846 / 3, vol_unit = 0.3 / static_cast<double>(m_.tets.size());
-    double e = 0;
-    if (parts) parts[0] = parts[1] = 0;
-    std::size_t i = 0;
-    for (const std::int32_t t : topo_.one_ball(v)) {
-      const Tet& k = m_.tets[t];
-      const DistortionCache::TetTerms& x = c.tets[i++];
-      double err = 0;
-      for (int f = 0; f < 4; ++f) {
-        if (f == x.at) {
-          err += x.opposite_err;
-          continue;
-        }
-        const int* q = kFaceOpposite[f];
-        const double* a = x.model[f];
-        double b[3];
-        fast_angles(m_.points[k[q[0]]], m_.points[k[q[1]]], m_.points[k[q[2]]], b);
-        err += std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]) + std::fabs(b[2] - a[2]);
-      }
-      const double share = signed_volume_approx(m_.points[k[0]], m_.points[k[1]], m_.points[k[2]], m_.points[k[3]]) * inv_w1_;
-      const double a = over_threshold(err / 12 / angle_unit), b = over_threshold(std::fabs(share - share0_[t]) / vol_unit);
-      e += a + b;
-      if (parts) parts[0] += a, parts[1] += b;
-      if (e >= bound) return e;
-    }
-    return e;
-  }
-
-  // The corner angles of a triangle from one cross product and two atan2
-  // (the third is pi minus the others), as in the preserving map.
-  static void fast_angles(const Point3& a, const Point3& b, const Point3& c, double out[3]) {
-    const double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const double ac[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double bc[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
-    const double cr[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
-    const double sn = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    out[0] = std::atan2(sn, ab[0] * ac[0] + ab[1] * ac[1] + ab[2] * ac[2]);
-    out[1] = std::atan2(sn, -(ab[0] * bc[0] + ab[1] * bc[1] + ab[2] * bc[2]));
-    out[2] = std::max(0.0, 3.14159265358979323846 - out[0] - out[1]);
+    return vsdm::ball_distortion(m_, topo_, share0_, inv_w1_, v, c, bound, parts);
   }
 
   // Leximin over the capped scores (a beats b by more than rounding at the
@@ -820,6 +740,28 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     if (below_before[t] && !below_after[t]) rep.raised_tets.push_back(static_cast<std::int32_t>(t));
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
+}
+
+std::vector<std::string> quality_notes(const QualityOptimizationReport& r) {
+  const auto n = [](std::size_t x) { return std::to_string(x); };
+  const auto g = [](double x) {
+    std::ostringstream s;
+    s.precision(3);
+    s << x;
+    return s.str();
+  };
+  return {n(r.passes) + " passes, " + n(r.visits) + " visits, " + n(r.free_moves) + " free and " + n(r.surface_moves) +
+              " surface moves (best trials refused: " + n(r.refused_sign) + " by the exact sign, " + n(r.refused_fold) +
+              " by the fold test, " + n(r.refused_off_target) + " off target)" +
+              (r.pass_extensions ? "; the pass budget grew " + n(r.pass_extensions) + " times" : "") +
+              (r.budget_exhausted ? "; the work budget ran out" : "") + "; " + n(r.polish_sweeps) + " polish sweeps (" +
+              n(r.guarded_sweeps) + " guarded, a figure having fallen below v8's), " + n(r.polish_moves) + " moves" +
+              (r.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""),
+          "smallest tet score " + g(r.before.min_tet_score) + " -> " + g(r.after.min_tet_score) + ", triangle score " +
+              g(r.before.min_triangle_score) + " -> " + g(r.after.min_triangle_score) +
+              " (1 = at the floors); below the floors: " + n(r.before.tets_below_floor) + " -> " +
+              n(r.after.tets_below_floor) + " tets, " + n(r.before.triangles_below_floor) + " -> " +
+              n(r.after.triangles_below_floor) + " triangles; " + n(r.raised_tets.size()) + " tets raised above them"};
 }
 
 }  // namespace vsdm

@@ -64,6 +64,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "kernel/mesh/tet_mesh.h"
@@ -180,5 +181,10 @@ struct QualityOptimizationReport {
 QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, const MeshTopology& topo,
                                            const std::vector<ConstrainedSurface>& surfaces,
                                            const QualityOptimizationOptions& options);
+
+/// The report in two lines, as `vsdm map` notes them under v9: the passes,
+/// visits, moves and refusals, the budget's growth, the polish; then the
+/// smallest scores and the elements below the floors before and after.
+std::vector<std::string> quality_notes(const QualityOptimizationReport& r);
 
 }  // namespace vsdm

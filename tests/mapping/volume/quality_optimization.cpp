@@ -18,6 +18,7 @@
 #include "mapping/metrics/volume_distortion.h"
 #include "mapping/rng.h"
 #include "tests/support/ball_mesh.h"
+#include "tests/support/distortion_oracle.h"
 #include "tests/support/exact_oracle.h"
 
 using vsdm::Point3;
@@ -357,36 +358,6 @@ TEST_CASE("v9's pass budget grows only while the elements below the floors get f
   CHECK(r1.budget_exhausted);
 }
 
-// The smooth count of tets over r_angle's threshold that v9's polish
-// weighs (quality_optimization.cpp's ball_distortion, summed over every
-// tet): per tet, S(x) = 1 / (1 + exp(-8 (x - 1))) of its mean face-angle
-// error over 0.3 pi / 3. Angles here by acos, not the stage's atan2.
-double smooth_angle_count(const TetMesh& model, const TetMesh& m) {
-  const auto angles = [](const Point3& a, const Point3& b, const Point3& c, double out[3]) {
-    const Point3* p[3] = {&a, &b, &c};
-    for (int i = 0; i < 3; ++i) {
-      const Point3 &o = *p[i], &u = *p[(i + 1) % 3], &w = *p[(i + 2) % 3];
-      double d = 0, lu = 0, lw = 0;
-      for (int k = 0; k < 3; ++k) d += (u[k] - o[k]) * (w[k] - o[k]), lu += (u[k] - o[k]) * (u[k] - o[k]), lw += (w[k] - o[k]) * (w[k] - o[k]);
-      out[i] = std::acos(std::max(-1.0, std::min(1.0, d / std::sqrt(lu * lw))));
-    }
-  };
-  static const int face[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-  double total = 0;
-  for (std::size_t t = 0; t < m.tets.size(); ++t) {
-    const vsdm::Tet& k = m.tets[t];
-    double err = 0;
-    for (const auto& f : face) {
-      double a[3], b[3];
-      angles(model.points[k[f[0]]], model.points[k[f[1]]], model.points[k[f[2]]], a);
-      angles(m.points[k[f[0]]], m.points[k[f[1]]], m.points[k[f[2]]], b);
-      for (int i = 0; i < 3; ++i) err += std::fabs(b[i] - a[i]);
-    }
-    total += 1.0 / (1.0 + std::exp(-8.0 * (err / 12 / (0.3 * M_PI / 3) - 1.0)));
-  }
-  return total;
-}
-
 TEST_CASE("v9's polish guards a figure below its target: no sweep raises its smooth count", "[quality_optimization]") {
   const vsdm::SphereTarget s({0, 0, 0}, 1.0);
   for (const std::uint64_t seed : {4u, 5u, 6u}) {
@@ -400,6 +371,8 @@ TEST_CASE("v9's polish guards a figure below its target: no sweep raises its smo
       p = {1.2 * p[0] * l, p[1] * l, 0.9 * p[2] * l};
     }
     REQUIRE(vsdm::exact_census(model).all_positive());
+    std::vector<std::int32_t> all(model.tets.size());
+    for (std::size_t t = 0; t < all.size(); ++t) all[t] = static_cast<std::int32_t>(t);
     std::vector<vsdm::ConstrainedSurface> surfaces{{&s, c.model.boundary}};
     vsdm::QualityOptimizationOptions o;
     o.surface_of = c.model.surface_of;
@@ -408,11 +381,11 @@ TEST_CASE("v9's polish guards a figure below its target: no sweep raises its smo
     for (const bool guard : {true, false}) {
       o.guard_figures = guard;
       TetMesh m = c.mapped.mesh;
-      std::vector<double> counts;  // after the last pass, then after each sweep
+      std::vector<double> counts;  // after the last pass, then after each sweep, by an independent count
       o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
         if (p.done) {
           if (!p.polish && !counts.empty()) counts.pop_back();
-          counts.push_back(smooth_angle_count(model, m));
+          counts.push_back(vsdm::test::smooth_counts(model, m, all).angle);
         }
       };
       const vsdm::QualityOptimizationReport r = vsdm::optimize_quality(m, model, c.topo, surfaces, o);
