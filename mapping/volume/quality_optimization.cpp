@@ -476,6 +476,15 @@ class Optimizer {
   // of the ball's distortion, only lower the other. Set between sweeps.
   void guard(bool angle, bool volume) { guard_angle_ = angle, guard_volume_ = volume; }
 
+  // Back to the positions `p` (same size), every tet measured again.
+  void restore(const std::vector<Point3>& p) {
+    m_.points = p;
+    pool_.for_chunks(m_.tets.size(), 4096, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t t = begin; t < end; ++t) measure(t);
+    });
+    refresh_totals();
+  }
+
   // The movable vertices that moved and their movable link vertices: where
   // the polish sweeps look.
   std::vector<std::int32_t> moved_region() const {
@@ -708,29 +717,49 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     if (!measured) low = below_targets(), measured = true;
     return low;
   };
-  // With the guard: once a figure was below its target, the polish goes on
-  // to max_polish_sweeps (while it moves), guarding each figure below its
-  // target, and both once neither is: it then lowers the distortion only
-  // where neither figure's terms rise. (Stopping as soon as the figures
-  // were back left r_vol 5 points lower on a 215k-tet Gmsh head.)
-  const bool guarded = opt.guard_figures && (opt.min_r_angle > 0 || opt.min_r_vol > 0);
-  bool was_low = false;
-  for (std::size_t sweep = 0; rep.visits < opt.max_visits; ++sweep) {
-    if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !was_low && !low_now())) break;
-    if (guarded && (low_now() || was_low)) {
-      const bool angle = rep.r_angle < opt.min_r_angle, volume = rep.r_vol < opt.min_r_vol;
-      was_low = true;
-      o.guard(angle || !volume, volume || !angle);
-      ++rep.guarded_sweeps;
+  // One polish. With the guard, once a figure was below its target, it
+  // goes on to max_polish_sweeps (while it moves), guarding each figure
+  // below its target before every sweep, and both once neither is: it then
+  // lowers the distortion only where neither figure's terms rise.
+  const auto polish = [&](bool guard) {
+    bool was_low = false;
+    for (std::size_t sweep = 0; rep.visits < opt.max_visits; ++sweep) {
+      if (sweep >= opt.max_polish_sweeps || (sweep >= opt.polish_sweeps && !was_low && !low_now())) break;
+      if (guard && (low_now() || was_low)) {
+        const bool angle = rep.r_angle < opt.min_r_angle, volume = rep.r_vol < opt.min_r_vol;
+        was_low = true;
+        o.guard(angle || !volume, volume || !angle);
+        ++rep.guarded_sweeps;
+      }
+      o.refresh_totals();
+      std::size_t moves = 0;
+      visit_colours(region, true, rep.passes + sweep + 1, moves);
+      rep.polish_moves += moves;
+      ++rep.polish_sweeps;
+      measured = measured && moves == 0;
+      tick(rep.passes + sweep + 1, moves, true, true);
+      if (moves == 0) break;
     }
-    o.refresh_totals();
-    std::size_t moves = 0;
-    visit_colours(region, true, rep.passes + sweep + 1, moves);
-    rep.polish_moves += moves;
-    ++rep.polish_sweeps;
-    measured = measured && moves == 0;
-    tick(rep.passes + sweep + 1, moves, true, true);
-    if (moves == 0) break;
+    o.guard(false, false);
+  };
+  // The polish as it was; when it ends with a figure below its target (it
+  // traded r_angle for r_vol on two heads), it is undone and run again from
+  // where it began, guarded, if the visits left allow as many as it took.
+  // (Guarded from the start, every polish that met its targets anyway gave
+  // up 0.3-4 points of r_vol for 0.1-0.9 of r_angle.)
+  const bool guarded = opt.guard_figures && (opt.min_r_angle > 0 || opt.min_r_vol > 0);
+  const std::vector<Point3> start = guarded ? mesh.points : std::vector<Point3>();
+  const QualityOptimizationReport counts = rep;
+  polish(false);
+  const std::size_t spent = rep.visits - counts.visits;
+  if (guarded && low_now() && spent <= opt.max_visits - rep.visits) {
+    o.restore(start);
+    const std::size_t visits = rep.visits;
+    rep = counts;
+    rep.visits = visits;
+    rep.polish_redone = true;
+    measured = false;
+    polish(true);
   }
   rep.below_figure_targets = low_now();
   o.refresh_totals();
@@ -754,8 +783,9 @@ std::vector<std::string> quality_notes(const QualityOptimizationReport& r) {
               " surface moves (best trials refused: " + n(r.refused_sign) + " by the exact sign, " + n(r.refused_fold) +
               " by the fold test, " + n(r.refused_off_target) + " off target)" +
               (r.pass_extensions ? "; the pass budget grew " + n(r.pass_extensions) + " times" : "") +
-              (r.budget_exhausted ? "; the work budget ran out" : "") + "; " + n(r.polish_sweeps) + " polish sweeps (" +
-              n(r.guarded_sweeps) + " guarded, a figure having fallen below v8's), " + n(r.polish_moves) + " moves" +
+              (r.budget_exhausted ? "; the work budget ran out" : "") + "; " + n(r.polish_sweeps) + " polish sweeps" +
+              (r.polish_redone ? " (run again, " + n(r.guarded_sweeps) + " guarded: the first ended below v8's)" : "") +
+              ", " + n(r.polish_moves) + " moves" +
               (r.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""),
           "smallest tet score " + g(r.before.min_tet_score) + " -> " + g(r.after.min_tet_score) + ", triangle score " +
               g(r.before.min_triangle_score) + " -> " + g(r.after.min_triangle_score) +

@@ -115,13 +115,15 @@ struct QualityOptimizationOptions {
   std::size_t polish_sweeps = 2;
   std::size_t max_polish_sweeps = 12;
   double min_r_angle = 0, min_r_vol = 0;
-  /// While a figure is below its target (measured before each sweep), a
-  /// polish move may not raise that figure's terms of the ball's distortion:
-  /// the polish then trades only the other figure. Once a figure has been
-  /// below, the polish runs to max_polish_sweeps (while it moves), guarding
-  /// both figures when neither is below. Without the guard, the polish of a
-  /// 215k-tet Gmsh head raised r_vol 61.2 -> 72.0 % and lowered r_angle
-  /// 58.2 -> 57.9 %, below v8's.
+  /// When the polish ends with a figure below its target, it is undone and
+  /// run again, guarded (if the visits left allow as many as it took):
+  /// while a figure is below its target (measured before each sweep), a
+  /// polish move may not raise that figure's terms of the ball's distortion,
+  /// so the polish trades only the other figure; once a figure has been
+  /// below, it runs to max_polish_sweeps (while it moves), guarding both
+  /// when neither is below. Unguarded, the polish of a 215k-tet Gmsh head
+  /// raised r_vol 61.2 -> 72.0 % and lowered r_angle 58.2 -> 57.9 %, below
+  /// v8's; guarded, 58.5 / 67.6 %.
   bool guard_figures = true;
   std::size_t max_visits = 2000000;  ///< vertex visits in all (the work budget)
   double on_target_tolerance = 1e-12;  ///< times target.size()
@@ -159,6 +161,7 @@ struct QualityOptimizationReport {
   std::size_t polish_moves = 0;                   ///< of which in the polish sweeps
   std::size_t polish_sweeps = 0;                  ///< sweeps run
   std::size_t guarded_sweeps = 0;                 ///< of which guarded (guard_figures)
+  bool polish_redone = false;  ///< the first polish ended below a target and was run again, guarded
   /// r_angle and r_vol after the polish (computed when there are targets),
   /// and whether they are still below the targets.
   double r_angle = 0, r_vol = 0;

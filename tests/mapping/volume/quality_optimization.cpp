@@ -389,12 +389,19 @@ TEST_CASE("v9's polish guards a figure below its target: no sweep raises its smo
         }
       };
       const vsdm::QualityOptimizationReport r = vsdm::optimize_quality(m, model, c.topo, surfaces, o);
-      double worst_rise = -INFINITY;
-      for (std::size_t i = 1; i < counts.size(); ++i) worst_rise = std::max(worst_rise, counts[i] - counts[i - 1]);
+      // With the guard the unguarded polish ran first, ended below the
+      // target, was undone and ran again guarded from the same start: the
+      // count before it, then those of the sweeps of the run kept.
+      REQUIRE(counts.size() >= r.polish_sweeps + 1);
+      std::vector<double> kept{counts.front()};
+      kept.insert(kept.end(), counts.end() - static_cast<std::ptrdiff_t>(r.polish_sweeps), counts.end());
+            double worst_rise = -INFINITY;
+      for (std::size_t i = 1; i < kept.size(); ++i) worst_rise = std::max(worst_rise, kept[i] - kept[i - 1]);
       INFO("seed " << seed << (guard ? ", guarded" : ", not guarded") << ": " << r.polish_sweeps << " sweeps, "
-                   << r.polish_moves << " moves, smooth count " << counts.front() << " -> " << counts.back()
+                   << r.polish_moves << " moves, smooth count " << kept.front() << " -> " << kept.back()
                    << ", its largest rise in a sweep " << worst_rise);
-      REQUIRE(counts.size() == r.polish_sweeps + 1);
+      CHECK(r.polish_redone == guard);
+      CHECK(counts.size() == (guard ? 2 * r.polish_sweeps + 1 : r.polish_sweeps + 1));
       CHECK(r.polish_moves > 0);
       // The report's figures are the metric's own.
       const vsdm::VolumeDistortion d = vsdm::volume_distortion(model, m, 1);
