@@ -5,17 +5,13 @@
 #include <limits>
 #include <stdexcept>
 
+#include "mapping/short_number.h"
+
 namespace vsdm {
 namespace {
 
 double dot(const Point3& a, const Point3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
-
-std::string short_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
 
 std::string id_list(const std::vector<std::int32_t>& ids, std::size_t first = 10) {
   std::string s;

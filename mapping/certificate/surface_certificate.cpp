@@ -4,17 +4,9 @@
 #include <cstdio>
 
 #include "kernel/mesh/surface_topology.h"
+#include "mapping/short_number.h"
 
 namespace vsdm {
-namespace {
-
-std::string short_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
-
-}  // namespace
 
 std::string SurfaceCertificate::verdict() const {
   if (!genus0) return "NOT CERTIFIED: " + topology_problem;

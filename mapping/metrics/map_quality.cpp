@@ -6,15 +6,10 @@
 #include "kernel/exact/inversion_margin.h"
 #include "kernel/parallel/thread_pool.h"
 #include "mapping/metrics/tet_quality.h"
+#include "mapping/short_number.h"
 
 namespace vsdm {
 namespace {
-
-std::string g(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", x);
-  return b;
-}
 
 DistributionOptions options(std::vector<double> edges, std::size_t worst) {
   DistributionOptions o;
@@ -93,15 +88,18 @@ MapQuality map_quality(const TetMesh& model, const TetMesh& mapped, const std::v
 std::vector<std::string> MapQuality::floor_lines() const {
   std::vector<std::string> l;
   const auto mark = [](bool ok) { return std::string(ok ? "met    " : "NOT met"); };
-  l.push_back(mark(volume_share_ok) + " volume share >= " + g(floors.volume_share) + " x the model's: smallest " +
-              g(volume_share_summary.min) + " (tet " + std::to_string(volume_share_summary.min_id) + "), " +
+  l.push_back(mark(volume_share_ok) + " volume share >= " + short_number(floors.volume_share) +
+              " x the model's: smallest " + short_number(volume_share_summary.min) + " (tet " +
+              std::to_string(volume_share_summary.min_id) + "), " +
               std::to_string(volume_share_summary.count_below(0.01)) + " tets below 0.01");
   for (const SurfaceQuality& s : surfaces)
     l.push_back(mark(s.area_share.empty() || s.area_share_summary.min >= floors.area_share) + " " + s.name +
-                " area share >= " + g(floors.area_share) + " x the model's: smallest " + g(s.area_share_summary.min) +
-                " (triangle " + std::to_string(s.area_share_summary.min_id) + ")");
-  l.push_back(mark(mean_ratio_ok) + " worst mean ratio >= " + g(floors.mean_ratio_of_model) + " x the model's worst (" +
-              g(model_mean_ratio.min) + "): " + g(mapped.mean_ratio_summary.min) + " (tet " +
+                " area share >= " + short_number(floors.area_share) + " x the model's: smallest " +
+                short_number(s.area_share_summary.min) + " (triangle " + std::to_string(s.area_share_summary.min_id) +
+                ")");
+  l.push_back(mark(mean_ratio_ok) + " worst mean ratio >= " + short_number(floors.mean_ratio_of_model) +
+              " x the model's worst (" + short_number(model_mean_ratio.min) +
+              "): " + short_number(mapped.mean_ratio_summary.min) + " (tet " +
               std::to_string(mapped.mean_ratio_summary.min_id) + ")");
   l.push_back(mark(float32_ok) + " rounded to float32 the map still certifies: " +
               (mapped.float32.census_ran ? std::to_string(mapped.float32.census.zero + mapped.float32.census.negative) +

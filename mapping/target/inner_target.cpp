@@ -8,6 +8,8 @@
 
 #include <Eigen/Dense>
 
+#include "mapping/short_number.h"
+
 namespace vsdm {
 
 double EllipsoidPose::level(const Point3& x) const {
@@ -231,16 +233,6 @@ std::vector<double> nearest_distances(const std::vector<Point3>& queries, const 
   return out;
 }
 
-namespace {
-
-std::string fmt3(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", x);
-  return b;
-}
-
-}  // namespace
-
 PlacementReport fit_inner_targets_to_shell(std::vector<EllipsoidPose>& inner, const EllipsoidPose& outer,
                                            const std::vector<ShellRoom>& rooms, double margin,
                                            const std::vector<std::uint8_t>& frozen) {
@@ -276,7 +268,7 @@ PlacementReport fit_inner_targets_to_shell(std::vector<EllipsoidPose>& inner, co
     const double median_need = needs[needs.size() / 2];
     if (median_need > 0.5) {
       rep.notes.push_back("inner target " + std::to_string(i) + " kept: its structure lies deep inside (median shell " +
-                          fmt3(median_need) + " > 0.5 volume-to-surface ratios), not under a thin shell");
+                          short_number(median_need) + " > 0.5 volume-to-surface ratios), not under a thin shell");
       continue;
     }
     // mSDM maps the IMS from where it lies among its tets (v5): the target
@@ -346,23 +338,26 @@ PlacementReport fit_inner_targets_to_shell(std::vector<EllipsoidPose>& inner, co
       if (!gained) step *= 0.5;
     }
     if (!(best >= 1.01 * before.worst())) {
-      rep.notes.push_back("inner target " + std::to_string(i) + " kept: its shell room " + fmt3(before.worst()) +
-                          " (thinnest column " + fmt3(before.columns) + ", structure " + fmt3(before.structure) +
+      rep.notes.push_back("inner target " + std::to_string(i) + " kept: its shell room " +
+                          short_number(before.worst()) + " (thinnest column " + short_number(before.columns) +
+                          ", structure " + short_number(before.structure) +
                           ") rises by less than 1 % by moving or resizing it");
       continue;
     }
     inner[i] = pose(x);
     const ShellRoomFigures after = shell_room(inner[i], outer, rooms[i]);
     double shift = 0;
-    for (int k = 0; k < 3; ++k) shift += (inner[i].centre[k] - start.centre[k]) * (inner[i].centre[k] - start.centre[k]);
+    for (int k = 0; k < 3; ++k)
+      shift += (inner[i].centre[k] - start.centre[k]) * (inner[i].centre[k] - start.centre[k]);
     rep.scale[i] = std::cbrt(inner[i].axes[0] * inner[i].axes[1] * inner[i].axes[2] /
                              (start.axes[0] * start.axes[1] * start.axes[2]));
-    rep.notes.push_back("inner target " + std::to_string(i) + " fitted to the model's shell (" + std::to_string(evaluations) +
-                        " evaluations): centre moved by " + fmt3(std::sqrt(shift)) + ", semi-axes x " +
-                        fmt3(inner[i].axes[0] / start.axes[0]) + ", " + fmt3(inner[i].axes[1] / start.axes[1]) + ", " +
-                        fmt3(inner[i].axes[2] / start.axes[2]) + "; shell room (volume-share ratios) thinnest column " +
-                        fmt3(before.columns) + " -> " + fmt3(after.columns) + ", structure " + fmt3(before.structure) +
-                        " -> " + fmt3(after.structure));
+    rep.notes.push_back(
+        "inner target " + std::to_string(i) + " fitted to the model's shell (" + std::to_string(evaluations) +
+        " evaluations): centre moved by " + short_number(std::sqrt(shift)) + ", semi-axes x " +
+        short_number(inner[i].axes[0] / start.axes[0]) + ", " + short_number(inner[i].axes[1] / start.axes[1]) + ", " +
+        short_number(inner[i].axes[2] / start.axes[2]) + "; shell room (volume-share ratios) thinnest column " +
+        short_number(before.columns) + " -> " + short_number(after.columns) + ", structure " +
+        short_number(before.structure) + " -> " + short_number(after.structure));
   }
   return rep;
 }

@@ -16,7 +16,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <sstream>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -31,6 +30,7 @@
 #include "mapping/metrics/surface_distortion.h"
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/metrics/volume_distortion.h"
+#include "mapping/short_number.h"
 #include "mapping/target/tangent_basis.h"
 #include "mapping/volume/ball_distortion.h"
 
@@ -773,12 +773,6 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
 
 std::vector<std::string> quality_notes(const QualityOptimizationReport& r) {
   const auto n = [](std::size_t x) { return std::to_string(x); };
-  const auto g = [](double x) {
-    std::ostringstream s;
-    s.precision(3);
-    s << x;
-    return s.str();
-  };
   return {n(r.passes) + " passes, " + n(r.visits) + " visits, " + n(r.free_moves) + " free and " + n(r.surface_moves) +
               " surface moves (best trials refused: " + n(r.refused_sign) + " by the exact sign, " + n(r.refused_fold) +
               " by the fold test, " + n(r.refused_off_target) + " off target)" +
@@ -787,8 +781,9 @@ std::vector<std::string> quality_notes(const QualityOptimizationReport& r) {
               (r.polish_redone ? " (run again, " + n(r.guarded_sweeps) + " guarded: the first ended below v8's)" : "") +
               ", " + n(r.polish_moves) + " moves" +
               (r.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""),
-          "smallest tet score " + g(r.before.min_tet_score) + " -> " + g(r.after.min_tet_score) + ", triangle score " +
-              g(r.before.min_triangle_score) + " -> " + g(r.after.min_triangle_score) +
+          "smallest tet score " + short_number(r.before.min_tet_score) + " -> " + short_number(r.after.min_tet_score) +
+              ", triangle score " + short_number(r.before.min_triangle_score) + " -> " +
+              short_number(r.after.min_triangle_score) +
               " (1 = at the floors); below the floors: " + n(r.before.tets_below_floor) + " -> " +
               n(r.after.tets_below_floor) + " tets, " + n(r.before.triangles_below_floor) + " -> " +
               n(r.after.triangles_below_floor) + " triangles; " + n(r.raised_tets.size()) + " tets raised above them"};
