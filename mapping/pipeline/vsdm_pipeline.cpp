@@ -200,8 +200,9 @@ class Pipeline {
   void check_input();
   void align();
   void stage_done(VsdmStage& st, Clock::time_point t0);
-  MsdmResult map_surface(const std::string& step, const SubSurface& s, const TargetSurface& target,
-                         const ConstrainedTets& ct, std::uint64_t seed, unsigned threads) const;
+  MsdmResult map_surface(const std::string& step, const std::string& surface, const SubSurface& s,
+                         const TargetSurface& target, const ConstrainedTets& ct, std::uint64_t seed,
+                         unsigned threads) const;
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void correct(const std::string& name, bool with_inner);
@@ -351,8 +352,10 @@ void Pipeline::align() {
   stage_done(st, t0);
 }
 
-MsdmResult Pipeline::map_surface(const std::string& step, const SubSurface& s, const TargetSurface& target,
-                                 const ConstrainedTets& ct, std::uint64_t seed, unsigned threads) const {
+// `surface` names the surface in the progress lines (v5's IMS run concurrently).
+MsdmResult Pipeline::map_surface(const std::string& step, const std::string& surface, const SubSurface& s,
+                                 const TargetSurface& target, const ConstrainedTets& ct, std::uint64_t seed,
+                                 unsigned threads) const {
   std::vector<Point3> pts;
   pts.reserve(s.global.size());
   for (const std::int32_t g : s.global) pts.push_back(r_.mapped.points[g]);
@@ -363,8 +366,8 @@ MsdmResult Pipeline::map_surface(const std::string& step, const SubSurface& s, c
   mo.seed = seed;
   mo.m4.threads = threads;
   mo.on_stage = [&](const StageReport& sr) {
-    progress(step, -1, sr.name + " " + sr.title + ": " + std::to_string(sr.folds.folded()) + " folded faces, " +
-                           fmt(sr.seconds) + " s");
+    progress(step, -1, surface + " " + sr.name + " " + sr.title + ": " + std::to_string(sr.folds.folded()) +
+                           " folded faces, " + fmt(sr.seconds) + " s");
   };
   return run_msdm(pts, s.triangles, target, cons, mo);
 }
@@ -376,7 +379,7 @@ void Pipeline::v1() {
   st.title = "mSDM of the OMS onto the OTS";
   const SubSurface s = sub_surface(r_.mapped.points.size(), oms_tris_);
   const ConstrainedTets ct(r_.mapped, topo_, oms_);
-  const MsdmResult m = map_surface("v1", s, *outer_, ct, opt_.seed, r_.threads);
+  const MsdmResult m = map_surface("v1", "OMS", s, *outer_, ct, opt_.seed, r_.threads);
   for (std::size_t i = 0; i < s.global.size(); ++i) r_.mapped.points[s.global[i]] = m.points[i];
   st.msdm = m.stages;
   st.moves = s.global.size();
@@ -600,7 +603,8 @@ void Pipeline::v5(std::size_t attempt) {
   const unsigned per_run = std::max(1u, r_.threads / static_cast<unsigned>(std::max<std::size_t>(1, n)));
   auto run_one = [&](std::size_t k) {
     try {
-      results[k] = map_surface("v5", subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt, per_run);
+      results[k] = map_surface("v5", "IMS of LT " + std::to_string(k) + " (labels " + label_text(spec_.inner[k].labels) + ")",
+                               subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt, per_run);
     } catch (const std::exception& e) {
       errors[k] = e.what();
     }
