@@ -217,3 +217,48 @@ TEST_CASE("vsdm map refuses bad input with clear errors", "[cli][map]") {
   CHECK(r.output.find("genus") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "o.mesh"));
 }
+
+TEST_CASE("vsdm map --no-shell-fit keeps the inner target where PCA places it", "[cli][map]") {
+  // A cube holding a cube under a shell one cell thick: shallow (the
+  // shell's need, distance x S/V = 1 x 6 / 14, below 0.5), so v5 fits the
+  // automatic target to the shell's room unless told not to.
+  TempDir d;
+  vsdm::CubeMeshOptions c;
+  c.n = 16;
+  c.jitter = 0.1;
+  vsdm::TetMesh m = vsdm::make_cube_mesh(c);
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    vsdm::Point3 g{0, 0, 0};
+    for (const auto v : m.tets[t])
+      for (int k = 0; k < 3; ++k) g[k] += m.points[v][k] / 4;
+    if (std::min({g[0], g[1], g[2]}) > 1.0 / 16 && std::max({g[0], g[1], g[2]}) < 15.0 / 16) m.labels[t] = 2;
+  }
+  vsdm::write_mesh(d / "c.mesh", m);
+  write(d / "t.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+                      " \"inner\": [{\"label\": 2, \"shape\": \"auto\"}]}\n");
+  const std::string common = "map " + (d / "c.mesh") + " --target " + (d / "t.json") + " --quality-passes 0";
+  const Run fit = run(common + " -o " + (d / "f.mesh") + " --report " + (d / "f.json"));
+  const Run pca = run(common + " -o " + (d / "p.mesh") + " --report " + (d / "p.json") + " --no-shell-fit");
+  INFO(fit.output);
+  INFO(pca.output);
+  const std::string rf = vsdm::read_file(d / "f.json"), rp = vsdm::read_file(d / "p.json");
+  CHECK(rf.find("\"inner_shell_fit\": true") != std::string::npos);
+  CHECK(rp.find("\"inner_shell_fit\": false") != std::string::npos);
+  // Both start from the same PCA placement (v5's first note); the fit moves
+  // the target, --no-shell-fit keeps it.
+  const std::regex pca_centre("LT 0 \\(labels 2\\): PCA of [0-9]+ IMS vertices, centre \\(([-0-9.e]+), ([-0-9.e]+), ([-0-9.e]+)\\)");
+  std::smatch a, b;
+  REQUIRE(std::regex_search(fit.output, a, pca_centre));
+  REQUIRE(std::regex_search(pca.output, b, pca_centre));
+  CHECK(a[1] == b[1]);
+  CHECK(fit.output.find("centre moved by") != std::string::npos);
+  CHECK(pca.output.find("centre moved by") == std::string::npos);
+  // The poses in the reports differ (the fit moved the centre by 0.03 and
+  // changed a semi-axis by 0.78 when this was written).
+  const auto poses = [](const std::string& json) {
+    const std::size_t at = json.find("\"inner_targets\"");
+    REQUIRE(at != std::string::npos);
+    return json.substr(at, json.find(']', json.find("\"axes\"", at)) - at);
+  };
+  CHECK(poses(rf) != poses(rp));
+}
