@@ -112,7 +112,8 @@ double dot(const std::vector<Point3>& a, const std::vector<Point3>& b) {
   return s;
 }
 
-// Verdicts per region: the slide rules may send vertices back this many times.
+// Verdicts per region: the slide rules may send vertices back this many
+// times (each time the region is optimised again around them).
 constexpr int kRuleAttempts = 8;
 
 class Breaker {
@@ -305,7 +306,8 @@ class Breaker {
     std::vector<Point3> x(region.size());
     for (std::size_t i = 0; i < region.size(); ++i) x[i] = mesh_.points[region[i]];
     const std::vector<Point3> x0 = x;
-    minimise(region, energy, x, 0.5 * edge);
+    std::vector<std::uint8_t> frozen(region.size(), 0);  // sent back by the slide rules
+    minimise(region, energy, frozen, x, 0.5 * edge);
 
     // The exact verdict: fewer non-positive tets around the region, and
     // the slide rules. Sliding vertices the rules refuse go back to their
@@ -336,7 +338,7 @@ class Breaker {
       }
       work_ += touched.size();
       if (after >= before) {
-        ++rep_.regions_refused_count;
+        ++(attempt == 0 ? rep_.regions_refused_count : rep_.regions_refused_rules);
         restore();
         return false;
       }
@@ -347,27 +349,44 @@ class Breaker {
         for (std::size_t i = 0; i < touched.size(); ++i) bad_[touched[i]] = now[i];
         bad_count_ = bad_count_ - before + after;
         ++rep_.regions_kept;
+        rep_.rule_resolves += attempt;
         for (std::size_t i = 0; i < region.size(); ++i)
           if (x[i] != x0[i]) ++rep_.vertices_moved;
         rep_.slides += moved.size();
         return true;
       }
+      // The rules know things the energy does not (a caller's surface
+      // floor, say): the refused vertices go back to their old places (bit
+      // for bit) and stay there, and the others are optimised again around
+      // them, from where they are, rather than judged as they were placed
+      // for a region in which the refused ones moved too.
       for (const std::int32_t v : refused)
-        if (local_[v] >= 0) x[local_[v]] = x0[local_[v]];
+        if (local_[v] >= 0) {
+          x[local_[v]] = x0[local_[v]];
+          frozen[local_[v]] = 1;
+        }
+      if (attempt + 1 == kRuleAttempts || meter_.spent(work_, bad_count_)) break;
+      minimise(region, energy, frozen, x, 0.5 * edge);
+      for (std::size_t i = 0; i < region.size(); ++i)
+        if (frozen[i]) x[i] = x0[i];  // (a zero step may flip the sign of a zero)
     }
     ++rep_.regions_refused_rules;
     restore();
     return false;
   }
 
-  void project(const std::vector<std::int32_t>& region, std::vector<Point3>& x) const {
+  void project(const std::vector<std::int32_t>& region, const std::vector<std::uint8_t>& frozen, std::vector<Point3>& x) const {
     for (std::size_t i = 0; i < region.size(); ++i)
-      if (role_[region[i]] == JamRole::Slide) x[i] = slides_.project(region[i], x[i]);
+      if (role_[region[i]] == JamRole::Slide && !frozen[i]) x[i] = slides_.project(region[i], x[i]);
   }
 
-  void tangent(const std::vector<std::int32_t>& region, const std::vector<Point3>& x, std::vector<Point3>& g) const {
+  // The gradient along the targets of the sliding vertices, zero at frozen ones.
+  void tangent(const std::vector<std::int32_t>& region, const std::vector<std::uint8_t>& frozen, const std::vector<Point3>& x,
+               std::vector<Point3>& g) const {
     for (std::size_t i = 0; i < region.size(); ++i)
-      if (role_[region[i]] == JamRole::Slide) {
+      if (frozen[i]) {
+        g[i] = {0, 0, 0};
+      } else if (role_[region[i]] == JamRole::Slide) {
         const Point3 n = slides_.normal(region[i], x[i]);
         const double d = g[i][0] * n[0] + g[i][1] * n[1] + g[i][2] * n[2];
         for (int k = 0; k < 3; ++k) g[i][k] -= d * n[k];
@@ -376,7 +395,8 @@ class Breaker {
 
   // Garanzha et al.'s loop: L-BFGS at fixed eps (from 1), then eps from
   // the smallest det and the energy's decrease at that eps.
-  void minimise(const std::vector<std::int32_t>& region, const Region& energy, std::vector<Point3>& x, double max_step) {
+  void minimise(const std::vector<std::int32_t>& region, const Region& energy, const std::vector<std::uint8_t>& frozen,
+                std::vector<Point3>& x, double max_step) {
     const std::size_t n = x.size();
     const std::size_t cost = kEnergyWorkPerElement * energy.size();
     const std::size_t stop_at = work_ + opt_.region_work;
@@ -396,7 +416,7 @@ class Breaker {
       const double e_before = energy.energy(x, eps, &g, detmin);
       double e = e_before;
       work_ += cost;
-      tangent(region, x, g);
+      tangent(region, frozen, x, g);
       std::deque<std::pair<std::vector<Point3>, std::vector<Point3>>> mem;  // (s, y)
       for (std::size_t it = 0; it < opt_.inner_iterations; ++it) {
         // Two-loop recursion.
@@ -437,7 +457,7 @@ class Breaker {
         for (int tries = 0; tries < 30; ++tries, step *= 0.5) {
           for (std::size_t i = 0; i < n; ++i)
             for (int k = 0; k < 3; ++k) xn[i][k] = x[i][k] + step * d[i][k];
-          project(region, xn);
+          project(region, frozen, xn);
           double dm = 0;
           en = energy.energy(xn, eps, &gn, dm);
           work_ += cost;
@@ -451,7 +471,7 @@ class Breaker {
           mem.clear();
           continue;
         }
-        tangent(region, xn, gn);
+        tangent(region, frozen, xn, gn);
         std::vector<Point3> s(n), y(n);
         for (std::size_t i = 0; i < n; ++i)
           for (int k = 0; k < 3; ++k) {
@@ -537,7 +557,11 @@ std::string jam_note(const JamBreakerReport& r) {
                 r.regions_refused_count, r.regions_refused_rules, r.passes, static_cast<double>(r.work) / 1e6,
                 r.seconds, to_string(r.stop),
                 r.unreachable > 0 ? (", " + std::to_string(r.unreachable) + " left with no movable vertex").c_str() : "");
-  return buf;
+  std::string note = buf;
+  if (r.rule_resolves > 0)
+    note += "; " + std::to_string(r.rule_resolves) +
+            " optimisations again around slides the surface rules sent back led to kept regions";
+  return note;
 }
 
 }  // namespace vsdm

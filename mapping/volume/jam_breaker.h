@@ -34,8 +34,16 @@
 //     non-positive tets among the tets around R strictly falls, and the
 //     caller's slide rules (on target, no fold, validator) accept them;
 //     the sliding vertices the rules refuse go back to their old places
-//     and the verdict is taken again (at most kRuleAttempts times); else
-//     restore R bit for bit.
+//     (bit for bit) and stay there, the rest of R is minimised again
+//     around them from where it is, and the verdict is taken again (at
+//     most kRuleAttempts times); else restore R bit for bit.
+//     Why minimise again: the rules know things the energy does not (vsdm
+//     map's surface floor of issue 13 is the validator of method 2), and a
+//     region's optimum places its free vertices for the slides it made. On
+//     brain_gmsh_2 (Gmsh) the optimum of every region around the last 4
+//     tets had none left, the floor refused 2-6 of its 10-70 slides, and
+//     with those put back alone every region kept at least 4; minimised
+//     again around them, the first region cleared all 4.
 //
 // The count of non-positive tets of the mesh is therefore monotone: it only
 // changes by a kept region, which lowers it. A non-positive tet with no
@@ -129,6 +137,7 @@ struct JamBreakerReport {
   std::size_t regions_kept = 0;     ///< of which kept (the count fell)
   std::size_t regions_refused_count = 0;  ///< refused: the exact count did not fall
   std::size_t regions_refused_rules = 0;  ///< refused by the slide rules
+  std::size_t rule_resolves = 0;    ///< of the kept regions: optimised again around vertices the rules sent back
   std::size_t vertices_moved = 0;   ///< over the kept regions
   std::size_t slides = 0;           ///< of which sliding vertices
   std::size_t work = 0;

@@ -254,6 +254,76 @@ TEST_CASE("sliding vertices stay on their sphere and no positive boundary triang
   INFO("refused slides " << refusals);
 }
 
+TEST_CASE("vertices the slide rules send back stay put, and the region is optimised again around them",
+          "[jam_breaker]") {
+  // A ball on the unit sphere whose boundary vertex `pushed` was slid far
+  // along the sphere; the interior is free. The rules allow only `pushed`
+  // to slide (a stand-in for a caller's rule the energy does not know, like
+  // vsdm map's surface floor, which refused 2-6 sliding vertices of every
+  // region on brain_gmsh_2): the region's first optimum slides its
+  // neighbours as well, and put back alone they leave the interior placed
+  // for a surface that is not there, so the count does not fall. Optimised
+  // again with them frozen, the free vertices and `pushed` find a repair.
+  // (Of pushes to (x, y, 1) with x in {0.3, 0.55, 0.8, 1.1}, y in {0, 0.3,
+  // 0.6}, on 4 and 6 cells, this one left a tet without the second
+  // optimisation; the others were repaired by the first region either way.)
+  const vsdm::SphereTarget s({0, 0, 0}, 1.0);
+  vsdm::test::BallMesh b = vsdm::test::sphere_ball(4, s);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(b.mesh);
+  std::int32_t pushed = -1;
+  for (std::size_t v = 0; v < b.mesh.points.size() && pushed < 0; ++v) {
+    const Point3& p = b.mesh.points[v];
+    if (b.surface_of[v] == 0 && p[2] > 0.99) pushed = static_cast<std::int32_t>(v);  // the pole (0, 0, 1)
+  }
+  REQUIRE(pushed >= 0);
+  b.mesh.points[pushed] = s.project({0.55, 0.0, 1.0});
+  const std::size_t bad = oracle_non_positive(b.mesh);
+  REQUIRE(bad > 0);
+  const std::vector<std::uint8_t> folded_before = vsdm::test::oracle_folded(b.mesh.points, b.boundary, s.centre());
+  std::vector<JamRole> role(b.mesh.points.size(), JamRole::Free);
+  for (std::size_t v = 0; v < role.size(); ++v)
+    if (b.surface_of[v] == 0) role[v] = JamRole::Slide;
+  std::vector<std::vector<std::size_t>> around(b.mesh.points.size());
+  for (std::size_t f = 0; f < b.boundary.size(); ++f)
+    for (std::int32_t v : b.boundary[f]) around[v].push_back(f);
+  vsdm::JamSlideRules rules;
+  rules.project = [&](std::int32_t, const Point3& p) { return s.project(p); };
+  rules.normal = [&](std::int32_t, const Point3& p) { return s.normal(p); };
+  rules.faces = [&](std::int32_t v, std::vector<vsdm::JamFace>& out) {
+    for (std::size_t f : around[v]) {
+      const vsdm::Triangle& t = b.boundary[f];
+      if (vsdm::test::rational_orientation(s.centre(), b.mesh.points[t[0]], b.mesh.points[t[1]], b.mesh.points[t[2]]) ==
+          vsdm::Sign::Positive)
+        out.push_back({s.centre(), t});
+    }
+  };
+  std::size_t asked = 0, refusals = 0;
+  rules.accept = [&](const std::vector<std::int32_t>& moved, const std::vector<Point3>&) {
+    ++asked;
+    std::vector<std::int32_t> refused;
+    for (const std::int32_t v : moved)
+      if (v != pushed) refused.push_back(v);
+    refusals += refused.size();
+    return refused;
+  };
+  const TetMesh input = b.mesh;
+  const vsdm::JamBreakerReport r = vsdm::break_jams(b.mesh, topo, role, rules, {});
+  INFO("asked " << asked << ", refused " << refusals);
+  CHECK(refusals >= 1);  // the rules did refuse some slides
+  CHECK(r.rule_resolves >= 1);
+  CHECK(r.after == oracle_non_positive(b.mesh));
+  CHECK(oracle_non_positive(b.mesh) == 0);
+  CHECK(r.stop == vsdm::CorrectionStop::Done);
+  const std::vector<std::uint8_t> folded_after = vsdm::test::oracle_folded(b.mesh.points, b.boundary, s.centre());
+  for (std::size_t f = 0; f < b.boundary.size(); ++f) CHECK((!folded_after[f] || folded_before[f]));
+  for (std::size_t v = 0; v < role.size(); ++v) {
+    if (role[v] != JamRole::Slide) continue;
+    if (static_cast<std::int32_t>(v) == pushed) REQUIRE(vsdm::test::sphere_distance(s, b.mesh.points[v]) <= 1e-12L);
+    else REQUIRE(same_bits(b.mesh.points[v], input.points[v]));  // refused: back bit for bit
+  }
+  CHECK(!same_bits(b.mesh.points[pushed], input.points[pushed]));
+}
+
 TEST_CASE("bad input to the breaker throws invalid_argument", "[jam_breaker]") {
   vsdm::CubeMeshOptions o;
   o.n = 2;
