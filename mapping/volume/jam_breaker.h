@@ -135,8 +135,8 @@ struct JamBreakerReport {
   std::size_t passes = 0;
   std::size_t regions_tried = 0;    ///< optimisations run (each ring of each seed)
   std::size_t regions_kept = 0;     ///< of which kept (the count fell)
-  std::size_t regions_refused_count = 0;  ///< refused: the exact count did not fall
-  std::size_t regions_refused_rules = 0;  ///< refused by the slide rules
+  std::size_t regions_refused_count = 0;  ///< refused: the exact count of the first optimum did not fall
+  std::size_t regions_refused_rules = 0;  ///< refused by the slide rules (or by the count once minimised around what they sent back)
   std::size_t rule_resolves = 0;    ///< of the kept regions: optimised again around vertices the rules sent back
   std::size_t vertices_moved = 0;   ///< over the kept regions
   std::size_t slides = 0;           ///< of which sliding vertices
