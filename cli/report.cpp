@@ -138,6 +138,9 @@ void write_topology_json(JsonWriter& j, const MeshValidation& v) {
       j.key("components").value(static_cast<std::uint64_t>(s.tet_components));
       j.key("surface_vertices").value(static_cast<std::uint64_t>(s.surface_vertices));
       j.key("touches_outer").value(s.touches_outer);
+      j.key("sharp_vertices").value(static_cast<std::uint64_t>(s.sharp_vertices));
+      j.key("sharpest_share").value(s.sharpest_share);
+      j.key("sharpest_vertex").value(static_cast<std::int64_t>(s.sharpest_vertex));
       j.key("surface");
       surface_json(j, s.surface);
       j.end_object();
@@ -189,7 +192,12 @@ std::string validation_text(const MeshValidation& v) {
       for (std::size_t i = 0; i < s.labels.size(); ++i) name += (i ? "+" : "") + std::to_string(s.labels[i]);
       out += "  structure  " + name + ": " + std::to_string(s.tets) + " tets, " + std::to_string(s.surface_vertices) +
              " IMS vertices; surface " + surface_text(s.surface) +
-             (s.touches_outer ? "; touches the outer surface" : "") + "\n";
+             (s.touches_outer ? "; touches the outer surface" : "") +
+             (s.sharp_vertices ? "; " + std::to_string(s.sharp_vertices) + " sharp vertices (the sharpest, " +
+                                     std::to_string(s.sharpest_vertex) + ", filled " +
+                                     fmt("%.3g", 100 * s.sharpest_share) + " % of the sphere by its tets)"
+                               : std::string()) +
+             "\n";
     }
   }
   out += std::string("  ball       ") + (v.mappable_to_ball() ? "mappable to a ball" : "not mappable to a ball") + "\n";

@@ -7,6 +7,7 @@ add_library(vsdm_kernel
   mesh/topology.cpp
   mesh/surface_topology.cpp
   mesh/validation.cpp
+  mesh/solid_angle.cpp
   mesh/vertex_colouring.cpp
   # exact/: exact predicates and the census
   exact/orientation.cpp         # CGAL

@@ -24,6 +24,7 @@ add_executable(test_kernel
   kernel/mesh/topology.cpp
   kernel/mesh/surface_topology.cpp
   kernel/mesh/validation.cpp
+  kernel/mesh/solid_angle.cpp
   kernel/mesh/vertex_colouring.cpp
   kernel/parallel/thread_pool.cpp
   kernel/generate/cube_mesh.cpp

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <string>
 
+#include "kernel/mesh/solid_angle.h"
 #include "kernel/mesh/topology.h"
 #include "kernel/mesh/union_find.h"
 #include "kernel/parallel/thread_pool.h"
@@ -279,11 +280,36 @@ MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt, 
     std::vector<std::uint8_t> mark(nv, 0);
     for (const Triangle& tri : surf)
       for (std::int32_t v : tri) mark[v] = 1;
+    IssueBuilder sharp(Severity::Warning, "sharp_structure_vertex",
+                       "surface vertices of " + name + " where it is sharp (its tets fill less than " +
+                           std::to_string(static_cast<int>(std::lround(100 * opt.sharp_share))) +
+                           " % of the sphere around them; mapped onto a convex inner target, the tets outside "
+                           "such a tip are squeezed)",
+                       opt.max_ids);
     for (std::size_t v = 0; v < nv; ++v)
       if (mark[v]) {
         ++s.surface_vertices;
         if (topo.on_boundary(static_cast<std::int32_t>(v))) s.touches_outer = true;
+        double omega = 0;
+        for (const std::int32_t t : topo.one_ball(static_cast<std::int32_t>(v)))
+          if (in[t]) {
+            const Tet& k = mesh.tets[t];
+            int at = 0;
+            while (k[at] != static_cast<std::int32_t>(v)) ++at;
+            // (at, o[0], o[1], o[2]) an even permutation: (v, ...) is oriented as the tet.
+            static constexpr int kOthers[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+            const int* o = kOthers[at];
+            omega += tet_solid_angle_approx(mesh.points[v], mesh.points[k[o[0]]], mesh.points[k[o[1]]],
+                                            mesh.points[k[o[2]]]);
+          }
+        const double share = omega / (4 * 3.14159265358979323846);
+        if (share < s.sharpest_share) s.sharpest_share = share, s.sharpest_vertex = static_cast<std::int32_t>(v);
+        if (share < opt.sharp_share) {
+          ++s.sharp_vertices;
+          sharp.add(static_cast<std::int64_t>(v));
+        }
       }
+    sharp.flush(r.issues, "vertices");
     for (std::size_t j = 0; j < on_surface.size(); ++j)
       for (std::size_t v = 0; v < nv; ++v)
         if (mark[v] && on_surface[j][v]) {

@@ -37,12 +37,24 @@ struct StructureReport {
   std::size_t surface_vertices = 0;
   SurfaceTopology surface;
   bool touches_outer = false;          ///< shares a vertex with the outer surface
+  /// Surface vertices where the structure is sharp: its tets there fill
+  /// less than ValidationOptions::sharp_share of the sphere of directions
+  /// (kernel/mesh/solid_angle.h). A convex inner target gives each about
+  /// half, so the tets outside such a tip are squeezed (a warning, issue 13).
+  std::size_t sharp_vertices = 0;
+  double sharpest_share = 0.5;         ///< the smallest share (0.5: none below it, or no surface)
+  std::int32_t sharpest_vertex = -1;
   std::vector<std::size_t> touches;    ///< indices of other structures sharing a vertex
 };
 
 struct ValidationOptions {
   /// Label sets of the internal structures (IMS) to report on.
   std::vector<std::vector<std::int32_t>> structures;
+  /// Share of the sphere below which a structure's surface vertex is sharp
+  /// (StructureReport::sharp_vertices). 0.1: the tips of a putamen's
+  /// surface where corpus meshes by TetGen and Gmsh jammed (0.021-0.059);
+  /// a cube's corner fills 0.125.
+  double sharp_share = 0.1;
   /// How many offending ids an issue keeps.
   std::size_t max_ids = 20;
   /// Threads for the per-vertex link checks (0: every core); the result

@@ -232,3 +232,45 @@ TEST_CASE("validation is the same on 1, 2 and 4 threads and hands out its topolo
                          built.one_ball(vtx).end()));
   }
 }
+
+TEST_CASE("a structure's sharp surface vertices: none on a box, four on a single tet", "[validation]") {
+  // A box of cells: its sharpest surface vertices are its corners, an
+  // eighth of the sphere each (0.125, above the 0.1 threshold).
+  TetMesh m = cube(5);
+  label_cells(m, 5, 12, [](int i, int j, int k) { return i >= 1 && i <= 2 && j >= 1 && j <= 3 && k >= 1 && k <= 3; });
+  vsdm::ValidationOptions o;
+  o.structures = {{12}};
+  MeshValidation v = vsdm::validate_mesh(m, o);
+  REQUIRE(v.structures.size() == 1);
+  CHECK(v.structures[0].sharp_vertices == 0);
+  CHECK(v.structures[0].sharpest_share == Approx(0.125).epsilon(1e-12));
+  CHECK_FALSE(has_issue(v, "sharp_structure_vertex", 8));
+  // The threshold is an option: above an eighth, the box's 8 corners warn.
+  o.sharp_share = 0.13;
+  v = vsdm::validate_mesh(m, o);
+  CHECK(v.structures[0].sharp_vertices == 8);
+  CHECK(has_issue(v, "sharp_structure_vertex", 8));
+  CHECK(v.valid());  // a warning, not an error
+  CHECK(v.mappable_to_ball());
+  // One Kuhn tet of a middle cell, (0,0,0) (1,0,0) (1,1,0) (1,1,1) in cell
+  // units (all six are congruent): by Girard's theorem its dihedral angles
+  // at the edges from an end of the cell's diagonal are pi/2, pi/3, pi/4,
+  // an excess of pi/12 (1/48 of the sphere), and from the two middle
+  // vertices pi/2, pi/2, pi/4, an excess of pi/4 (1/16). All four are below
+  // a tenth.
+  TetMesh t = cube(5);
+  std::size_t chosen = t.tets.size();
+  for (std::size_t i = 0; i < t.tets.size() && chosen == t.tets.size(); ++i) {
+    vsdm::Point3 g{0, 0, 0};
+    for (const auto w : t.tets[i])
+      for (int k = 0; k < 3; ++k) g[k] += t.points[w][k] / 4;
+    if (std::fabs(g[0] - 0.5) < 0.1 && std::fabs(g[1] - 0.5) < 0.1 && std::fabs(g[2] - 0.5) < 0.1) chosen = i;
+  }
+  REQUIRE(chosen < t.tets.size());
+  t.labels[chosen] = 12;
+  o.sharp_share = 0.1;
+  v = vsdm::validate_mesh(t, o);
+  CHECK(v.structures[0].sharp_vertices == 4);
+  CHECK(v.structures[0].sharpest_share == Approx(1.0 / 48).epsilon(1e-12));
+  CHECK(has_issue(v, "sharp_structure_vertex", 4));
+}

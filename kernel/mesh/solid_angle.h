@@ -1,0 +1,20 @@
+#pragma once
+// The solid angle a tet subtends at one of its vertices: how much of the
+// sphere of directions around the vertex the tet fills. Summed over a
+// structure's tets at one of its surface vertices it says how sharp the
+// structure is there (kernel/mesh/validation.h): 1/2 of the sphere on a flat
+// part of its surface, 1/8 at the corner of a cube, a few hundredths at the
+// tip of a spike. An approximate figure (binary64), not a predicate.
+
+#include "kernel/mesh/tet_mesh.h"
+
+namespace vsdm {
+
+/// The solid angle (steradians) of the tet (v, a, b, c) at v, signed as the
+/// tet's orientation (negative for an inverted tet), by the formula of Van
+/// Oosterom and Strackee (IEEE Trans. Biomed. Eng. 30, 1983):
+///   tan(omega / 2) = det[a b c] / (|a||b||c| + (a.b)|c| + (a.c)|b| + (b.c)|a|),
+/// with a, b, c taken from v. 0 for a flat tet.
+double tet_solid_angle_approx(const Point3& v, const Point3& a, const Point3& b, const Point3& c);
+
+}  // namespace vsdm
