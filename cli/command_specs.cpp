@@ -102,6 +102,9 @@ std::vector<CommandSpec> make_specs() {
        {kInner,
         {"max-relabel-share", "S", "the largest share of any label's volume the repairs may relabel, 0 to 1 "
                                    "(default 0.01)"},
+        {"blunt-tips", nullptr, "where a structure's tets fill less than a tenth of the sphere around a surface "
+                                "vertex (a sharp tip), they leave it, in up to 4 rounds, within the budget "
+                                "(default: off; docs/prepare.md)"},
         {"chords", "both|outer|none", "both: the structures' inner and outer chords and the boundary's (default); "
                                       "outer: not the structures' inner chords; none: no split"},
         kReport,

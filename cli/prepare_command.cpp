@@ -153,6 +153,7 @@ PrepareJob prepare_job(const Options& o) {
   if (job.chords == "none") po.chords.reset();
   else po.chords = parse_chord_sides(job.chords);
   po.repair.max_share = o.double_value("max-relabel-share", po.repair.max_share, 0.0, 1.0);
+  if (o.flag("blunt-tips")) po.repair.blunt_share = ValidationOptions{}.sharp_share;
   job.quiet = o.flag("quiet");
   job.max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   job.report = o.value("report");
@@ -183,6 +184,7 @@ PrepareOutcome run_prepare_job(const PrepareJob& job) {
   }
   j.end_array();
   j.key("max_relabel_share").value(po.repair.max_share);
+  j.key("blunt_share").value(po.repair.blunt_share);
   j.key("chords").value(chords);
   j.end_object();
   std::string text = "vsdm prepare " + in + " " + out + "\n";

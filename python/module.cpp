@@ -211,7 +211,7 @@ std::string path_text(py::handle p, const char* what) {
 // --max-relabel-share 0.02; the tool's option reader checks them, with its
 // messages.
 py::dict prepare_py(py::handle input, py::handle output, py::handle inner, py::handle max_relabel_share,
-                    py::handle chords, py::handle max_ids, bool quiet, py::handle report) {
+                    py::handle chords, py::handle max_ids, bool quiet, py::handle report, bool blunt_tips) {
   cli::Args args{path_text(input, "input"), path_text(output, "output")};
   for (const std::vector<std::int32_t>& s : label_sets(inner)) {
     std::string labels;
@@ -229,6 +229,7 @@ py::dict prepare_py(py::handle input, py::handle output, py::handle inner, py::h
     args.insert(args.end(), {"--max-ids", std::string(py::str(max_ids))});
   }
   if (quiet) args.push_back("--quiet");
+  if (blunt_tips) args.push_back("--blunt-tips");
   if (!report.is_none()) args.insert(args.end(), {"--report", path_text(report, "report")});
   const cli::PrepareJob job = cli::prepare_job(cli::Options(args, cli::command_spec("prepare")));  // UsageError: InputError
   cli::PrepareOutcome out;
@@ -401,14 +402,15 @@ exit status 4).)");
 
   m.def("prepare", &prepare_py, py::arg("input"), py::arg("output"), py::kw_only(), py::arg("inner") = py::none(),
         py::arg("max_relabel_share") = py::none(), py::arg("chords") = py::none(), py::arg("max_ids") = py::none(),
-        py::arg("quiet") = false, py::arg("report") = py::none(),
+        py::arg("quiet") = false, py::arg("report") = py::none(), py::arg("blunt_tips") = false,
         R"(prepare(input, output, *, inner=None, max_relabel_share=None, chords=None, max_ids=None, quiet=False,
-        report=None) -> dict
+        report=None, blunt_tips=False) -> dict
 
 What `vsdm prepare INPUT OUTPUT` does (docs/prepare.md): a labelled tet mesh
 made elsewhere made mappable by vsdm map, changing as little as it can: the
 vertex order, each inner structure's surface repaired by relabelling within
-the budget max_relabel_share (default 0.01), the chords split (chords:
+the budget max_relabel_share (default 0.01), with blunt_tips=True the tets
+at a structure's sharp tips taken out of it (--blunt-tips), the chords split (chords:
 'both', the default, 'outer' or 'none'); OUTPUT written, read back and
 certified, only when mappable. inner: the structures, e.g. [12, 51] or
 [[4, 43]]. Returns its JSON report as a dict (with 'text' the terminal

@@ -19,4 +19,13 @@ double tet_solid_angle_approx(const Point3& v, const Point3& pa, const Point3& p
   return 2.0 * std::atan2(det, den);
 }
 
+double tet_solid_angle_approx(const TetMesh& mesh, std::size_t t, int at) {
+  // (at, o[0], o[1], o[2]) an even permutation of (0, 1, 2, 3): the tet
+  // (v, ...) is oriented as t.
+  static constexpr int kOthers[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+  const Tet& k = mesh.tets[t];
+  const int* o = kOthers[at];
+  return tet_solid_angle_approx(mesh.points[k[at]], mesh.points[k[o[0]]], mesh.points[k[o[1]]], mesh.points[k[o[2]]]);
+}
+
 }  // namespace vsdm

@@ -17,4 +17,8 @@ namespace vsdm {
 /// with a, b, c taken from v. 0 for a flat tet.
 double tet_solid_angle_approx(const Point3& v, const Point3& a, const Point3& b, const Point3& c);
 
+/// The same for tet t of the mesh at its local vertex `at` (0-3), positive
+/// for a positive tet.
+double tet_solid_angle_approx(const TetMesh& mesh, std::size_t t, int at);
+
 }  // namespace vsdm

@@ -296,11 +296,7 @@ MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt, 
             const Tet& k = mesh.tets[t];
             int at = 0;
             while (k[at] != static_cast<std::int32_t>(v)) ++at;
-            // (at, o[0], o[1], o[2]) an even permutation: (v, ...) is oriented as the tet.
-            static constexpr int kOthers[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-            const int* o = kOthers[at];
-            omega += tet_solid_angle_approx(mesh.points[v], mesh.points[k[o[0]]], mesh.points[k[o[1]]],
-                                            mesh.points[k[o[2]]]);
+            omega += tet_solid_angle_approx(mesh, static_cast<std::size_t>(t), at);
           }
         const double share = omega / (4 * 3.14159265358979323846);
         if (share < s.sharpest_share) s.sharpest_share = share, s.sharpest_vertex = static_cast<std::int32_t>(v);

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "kernel/exact/orientation.h"
+#include "kernel/mesh/solid_angle.h"
 #include "kernel/mesh/surface_topology.h"
 #include "kernel/mesh/union_find.h"
 #include "kernel/repair/ball_growth.h"
@@ -21,6 +22,7 @@ const char* to_string(RepairCause c) {
     case RepairCause::StructureContact: return "structure_contact";
     case RepairCause::Cut: return "cut";
     case RepairCause::Fill: return "fill";
+    case RepairCause::SharpTip: return "sharp_tip";
   }
   return "?";
 }
@@ -141,6 +143,7 @@ class Repair {
   void outer_contact();
   void structure_contact();
   void topology(std::size_t k);
+  void blunt_tips(std::size_t k);
   std::string assign_labels(std::vector<std::int32_t>& labels) const;
 
   TetMesh& mesh_;
@@ -617,6 +620,71 @@ std::string Repair::assign_labels(std::vector<std::int32_t>& labels) const {
   return {};
 }
 
+// Phase 4: per round, the surface vertices of structure k where its tets
+// fill less than blunt_share of the sphere (the solid angles of its tets
+// there, summed), and every tet of k at them leaves k; a round that leaves
+// k other than one ball (facts) is undone, and the phase stops there.
+void Repair::blunt_tips(std::size_t k) {
+  constexpr std::size_t kBluntRounds = 4;
+  const std::int32_t kk = static_cast<std::int32_t>(k);
+  const std::size_t nv = mesh_.points.size();
+  std::size_t taken = 0, rounds = 0, first = 0, left = 0;
+  double sharpest = 0.5;
+  bool undone = false;
+  for (;; ++rounds) {
+    std::vector<double> omega(nv, 0);
+    Flags inside(nv, 0), outside(nv, 0);
+    for (std::size_t t = 0; t < owner_.size(); ++t) {
+      const Tet& x = mesh_.tets[t];
+      for (int at = 0; at < 4; ++at) {
+        if (owner_[t] != kk) {
+          outside[x[at]] = 1;
+          continue;
+        }
+        inside[x[at]] = 1;
+        omega[x[at]] += tet_solid_angle_approx(mesh_, t, at);
+      }
+    }
+    Flags sharp(nv, 0);
+    std::size_t count = 0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      const double share = omega[v] / (4 * 3.14159265358979323846);
+      if (inside[v] && (outside[v] || topo_.on_boundary(static_cast<std::int32_t>(v))) && share < opt_.blunt_share) {
+        sharp[v] = 1;
+        ++count;
+        if (rounds == 0) sharpest = std::min(sharpest, share);
+      }
+    }
+    if (rounds == 0) first = count;
+    if (count == 0) break;
+    if (rounds == kBluntRounds) {
+      left = count;
+      break;
+    }
+    Ids take;
+    for (std::size_t t = 0; t < owner_.size(); ++t)
+      if (owner_[t] == kk && std::any_of(mesh_.tets[t].begin(), mesh_.tets[t].end(), [&](std::int32_t v) { return sharp[v]; }))
+        take.push_back(static_cast<std::int32_t>(t));
+    for (const std::int32_t t : take) owner_[t] = -1;
+    if (!facts(k).valid()) {
+      for (const std::int32_t t : take) owner_[t] = kk;
+      undone = true;
+      left = count;
+      break;
+    }
+    for (const std::int32_t t : take) cause_[t] = RepairCause::SharpTip;
+    taken += take.size();
+  }
+  if (first == 0) return;
+  notes_.push_back("structure " + label_text(structures_[k]) + ": " + std::to_string(first) +
+                   " sharp surface vertices (the sharpest filled " + volume_text(100 * sharpest) +
+                   " % of the sphere by its tets): " + std::to_string(taken) + " tets at them left it in " +
+                   std::to_string(rounds) + " rounds" +
+                   (undone ? "; the next round would have broken it and was undone, " + std::to_string(left) +
+                                 " sharp vertices left"
+                           : left ? "; " + std::to_string(left) + " sharp vertices left after the last round" : ""));
+}
+
 StructureRepairResult Repair::run() {
   StructureRepairResult r;
   const std::size_t ns = structures_.size();
@@ -627,6 +695,10 @@ StructureRepairResult Repair::run() {
     outer_contact();
     structure_contact();
     for (std::size_t k = 0; k < ns; ++k) topology(k);
+  }
+  if (opt_.blunt_share > 0) {
+    progress("sharp tips of the structures");
+    for (std::size_t k = 0; k < ns; ++k) blunt_tips(k);
   }
   std::vector<std::int32_t> labels;
   r.refused = assign_labels(labels);

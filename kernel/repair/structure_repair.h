@@ -61,6 +61,7 @@ enum class RepairCause : std::int8_t {
   StructureContact,  ///< phase 2: one of two structures' tets sharing a vertex
   Cut,               ///< phase 3: taken out of the structure
   Fill,              ///< phase 3: added to the structure
+  SharpTip,          ///< phase 4 (blunt_share): at a surface vertex where the structure is sharp
 };
 
 const char* to_string(RepairCause c);
@@ -87,6 +88,17 @@ struct StructureRepairOptions {
   /// At most this many pieces of the cut and the fill are tried one by
   /// one per structure (the cheapest); beyond, the pure cut or fill.
   std::size_t max_pieces = 200;
+  /// Phase 4, off at 0: where a structure's tets fill less than this share
+  /// of the sphere around a surface vertex (kernel/mesh/solid_angle.h;
+  /// validation warns below ValidationOptions::sharp_share, 0.1), those
+  /// tets leave it, for up to kBluntRounds rounds while some vertex is that
+  /// sharp, and only while the structure stays one ball (a round that would
+  /// break it is undone). Its convex inner target gives each surface vertex
+  /// about half the sphere, so the tets outside a tip are squeezed: on
+  /// TetGen and Gmsh brains of the corpus, the tets vsdm map left inverted
+  /// sat at a putamen's tips (2.1-5.9 % of the sphere). The budget
+  /// (max_share) counts these tets too. `vsdm prepare --blunt-tips`: 0.1.
+  double blunt_share = 0;
   /// Called with a short line as each phase starts (may be empty).
   std::function<void(const std::string&)> progress;
 };

@@ -75,6 +75,45 @@ TEST_CASE("prepare repairs order, island and chords, reports each, and check acc
   CHECK(ok.status == 0);
 }
 
+TEST_CASE("prepare --blunt-tips takes a structure's sharp tip out; check and prepare warn of it", "[cli][prepare]") {
+  // A 2^3 block with one tet glued on by a face (the repair test's spike):
+  // a ball, sharp at the tet's far vertex (a Kuhn tet's solid angle there,
+  // 1/48 or 1/16 of the sphere).
+  TempDir d;
+  vsdm::TetMesh m = vsdm::test::labelled_cube(
+      6, [](int i, int j, int k) { return i >= 2 && i <= 3 && j >= 2 && j <= 3 && k >= 2 && k <= 3 ? 12 : 1; });
+  std::int32_t spike = -1;
+  for (std::size_t t = 0; t < m.tets.size() && spike < 0; ++t) {
+    if (vsdm::test::cell_of(m, t, 6) != std::array<int, 3>{4, 2, 2}) continue;
+    int on_face = 0;
+    for (const std::int32_t v : m.tets[t]) on_face += std::abs(m.points[v][0] - 4.0 / 6) < 1e-12;
+    if (on_face == 3) spike = static_cast<std::int32_t>(t);
+  }
+  REQUIRE(spike >= 0);
+  m.labels[spike] = 12;
+  vsdm::write_mesh(d / "in.mesh", m);
+  const Run c = run("check " + (d / "in.mesh") + " --inner 12");
+  INFO(c.output);
+  CHECK(c.status == 0);  // a warning, not an error
+  CHECK(c.output.find("warning    1 surface vertices of structure 12 where it is sharp") != std::string::npos);
+  const Run plain = run("prepare " + (d / "in.mesh") + " " + (d / "plain.mesh") + " --inner 12 --max-relabel-share 0.1");
+  INFO(plain.output);
+  REQUIRE(plain.status == 0);
+  CHECK(vsdm::read_mesh(d / "plain.mesh").labels[spike] == 12);
+  CHECK(plain.output.find("1 sharp vertices") != std::string::npos);
+  const Run r = run("prepare " + (d / "in.mesh") + " " + (d / "out.mesh") +
+                    " --inner 12 --max-relabel-share 0.1 --blunt-tips --report " + (d / "r.json"));
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK(r.output.find("tet " + std::to_string(spike) + " 12 -> 1 (sharp_tip") != std::string::npos);
+  CHECK(r.output.find("1 sharp surface vertices (the sharpest filled") != std::string::npos);  // the repair's note
+  CHECK(r.output.find("sharp vertices (the sharpest,") == std::string::npos);  // none left in the mesh written
+  const std::string json = vsdm::read_file(d / "r.json");
+  CHECK(json.find("\"cause\": \"sharp_tip\"") != std::string::npos);
+  CHECK(json.find("\"blunt_share\": 0.1") != std::string::npos);
+  CHECK(vsdm::read_mesh(d / "out.mesh").labels[spike] == 1);
+}
+
 TEST_CASE("prepare then map certifies the phantom as Mesh_3 left it", "[cli][prepare]") {
   TempDir d;
   REQUIRE(run("phantom " + (d / "raw.mesh") + " --chords none --quiet").status == 0);

@@ -348,3 +348,56 @@ TEST_CASE("random defects: every structure comes out valid, labels follow the re
   }
   CHECK(repaired > 25);
 }
+
+TEST_CASE("phase 4 (blunt_share): a tet glued onto a box by one face leaves it; off by default; within the budget",
+          "[structure_repair]") {
+  // A 2x2x2 box of cells, and one tet of the cell beside it with a face on
+  // the box: still one ball, but at the tet's far vertex the structure fills
+  // only that tet's solid angle (a Kuhn tet's: 1/48 or 1/16 of the sphere,
+  // tests/kernel/mesh/validation.cpp), below a tenth, while every vertex of
+  // the box fills at least an eighth.
+  TetMesh m = labelled_cube(6, [](int i, int j, int k) {
+    return i >= 2 && i <= 3 && j >= 2 && j <= 3 && k >= 2 && k <= 3 ? 12 : 1;
+  });
+  std::int32_t spike = -1;
+  for (std::size_t t = 0; t < m.tets.size() && spike < 0; ++t) {
+    if (vsdm::test::cell_of(m, t, 6) != std::array<int, 3>{4, 2, 2}) continue;
+    int on_face = 0;
+    for (const std::int32_t v : m.tets[t]) on_face += std::abs(m.points[v][0] - 4.0 / 6) < 1e-12;
+    if (on_face == 3) spike = static_cast<std::int32_t>(t);
+  }
+  REQUIRE(spike >= 0);
+  m.labels[spike] = 12;
+  REQUIRE(structures_valid(m, {{12}}));
+  vsdm::ValidationOptions vo;
+  vo.structures = {{12}};
+  REQUIRE(vsdm::validate_mesh(m, vo).structures[0].sharp_vertices == 1);
+
+  TetMesh off = m;
+  CHECK(repair(off, {{12}}).relabelled.empty());  // off by default
+  CHECK(off.labels == m.labels);
+
+  StructureRepairOptions o;
+  o.max_share = 1.0;
+  o.blunt_share = 0.1;
+  TetMesh on = m;
+  const StructureRepairResult r = vsdm::repair_structures(on, vsdm::MeshTopology::build(on), {{12}}, o);
+  INFO(r.refused);
+  REQUIRE(r.applied());
+  REQUIRE(r.relabelled.size() == 1);
+  CHECK(r.relabelled[0].tet == spike);
+  CHECK(r.relabelled[0].cause == RepairCause::SharpTip);
+  CHECK(r.relabelled[0].new_label == 1);
+  CHECK(on.labels[spike] == 1);
+  CHECK(structures_valid(on, {{12}}));
+  CHECK(vsdm::validate_mesh(on, vo).structures[0].sharp_vertices == 0);
+  REQUIRE(r.notes.size() == 1);
+  CHECK(r.notes[0].find("1 sharp surface vertices") != std::string::npos);
+
+  // The budget counts these tets: the spike is 1/48 of the box's volume.
+  o.max_share = 1e-3;
+  TetMesh tight = m;
+  const StructureRepairResult refused = vsdm::repair_structures(tight, vsdm::MeshTopology::build(tight), {{12}}, o);
+  CHECK_FALSE(refused.applied());
+  CHECK(tight.labels == m.labels);
+}
