@@ -16,7 +16,8 @@
 // structures (and of a second outside label) inside it, single tets
 // toggled, a jitter of the vertices (above about 0.25 some tets invert), a
 // scale and offset of the coordinates, a mirrored or mixed vertex order,
-// the budget and the chord sides. Missing bytes read as 0.
+// the budget, the chord sides and whether sharp tips are blunted (phase 4).
+// Missing bytes read as 0.
 
 #include <algorithm>
 #include <cmath>
@@ -56,7 +57,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int order = b.u8() % 3;  // 0 as made, 1 mirrored, 2 mixed
   static const double kShares[] = {0.01, 0.1, 1.0, 1e9};
   const double share = kShares[b.u8() % 4];
-  const std::uint8_t chords = b.u8() % 3;
+  // The chord sides, and (from the same byte, so that the seed corpus keeps
+  // its meaning where the byte is below 3) phase 4, the sharp tips.
+  const std::uint8_t chord_byte = b.u8();
+  const std::uint8_t chords = chord_byte % 3;
+  const bool blunt = (chord_byte / 3) % 2 == 1;
   TetMesh m = vsdm::make_cube_mesh(o);
   const int n = o.n;
   std::vector<std::int32_t> cell_label(static_cast<std::size_t>(n * n * n), 1);
@@ -92,6 +97,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   vsdm::PrepareOptions po;
   po.structures = {{12}, {51}};
   po.repair.max_share = share;
+  if (blunt) po.repair.blunt_share = 0.1;
   const vsdm::ChordSides sides = chords == 1 ? vsdm::ChordSides::Outer : vsdm::ChordSides::Both;
   if (chords == 0) po.chords.reset();
   else po.chords = sides;
