@@ -321,6 +321,14 @@ class Breaker {
       for (std::size_t i = 0; i < region.size(); ++i) mesh_.points[region[i]] = x0[i];
     };
     std::vector<std::uint8_t> now(touched.size());
+    // After the rules sent vertices back: the region is first judged as it
+    // is (the others as they were placed), and only when its count then
+    // does not fall is it minimised again around them (can_resolve). Each
+    // alone lost maps the other certified: judged as it is, every region
+    // of brain_gmsh_2's last 4 tets was refused by the count; minimised
+    // again, brain_boundary's last 12 tets (cleared as it is) stayed.
+    bool can_resolve = false;
+    std::size_t resolves = 0;
     for (int attempt = 0; attempt < kRuleAttempts; ++attempt) {
       std::vector<std::int32_t> moved;
       std::vector<Point3> old;
@@ -337,6 +345,14 @@ class Breaker {
         after += now[i];
       }
       work_ += touched.size();
+      if (after >= before && can_resolve && !meter_.spent(work_, bad_count_)) {
+        can_resolve = false;
+        ++resolves;
+        minimise(region, energy, frozen, x, 0.5 * edge);
+        for (std::size_t i = 0; i < region.size(); ++i)
+          if (frozen[i]) x[i] = x0[i];  // (a zero step may flip the sign of a zero)
+        continue;
+      }
       if (after >= before) {
         ++(attempt == 0 ? rep_.regions_refused_count : rep_.regions_refused_rules);
         restore();
@@ -349,7 +365,7 @@ class Breaker {
         for (std::size_t i = 0; i < touched.size(); ++i) bad_[touched[i]] = now[i];
         bad_count_ = bad_count_ - before + after;
         ++rep_.regions_kept;
-        rep_.rule_resolves += attempt;
+        rep_.rule_resolves += resolves;
         for (std::size_t i = 0; i < region.size(); ++i)
           if (x[i] != x0[i]) ++rep_.vertices_moved;
         rep_.slides += moved.size();
@@ -357,18 +373,14 @@ class Breaker {
       }
       // The rules know things the energy does not (a caller's surface
       // floor, say): the refused vertices go back to their old places (bit
-      // for bit) and stay there, and the others are optimised again around
-      // them, from where they are, rather than judged as they were placed
-      // for a region in which the refused ones moved too.
+      // for bit) and stay there (frozen, should the region be minimised
+      // again around them).
       for (const std::int32_t v : refused)
         if (local_[v] >= 0) {
           x[local_[v]] = x0[local_[v]];
           frozen[local_[v]] = 1;
         }
-      if (attempt + 1 == kRuleAttempts || meter_.spent(work_, bad_count_)) break;
-      minimise(region, energy, frozen, x, 0.5 * edge);
-      for (std::size_t i = 0; i < region.size(); ++i)
-        if (frozen[i]) x[i] = x0[i];  // (a zero step may flip the sign of a zero)
+      can_resolve = true;
     }
     ++rep_.regions_refused_rules;
     restore();

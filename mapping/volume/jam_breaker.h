@@ -34,16 +34,20 @@
 //     non-positive tets among the tets around R strictly falls, and the
 //     caller's slide rules (on target, no fold, validator) accept them;
 //     the sliding vertices the rules refuse go back to their old places
-//     (bit for bit) and stay there, the rest of R is minimised again
-//     around them from where it is, and the verdict is taken again (at
-//     most kRuleAttempts times); else restore R bit for bit.
+//     (bit for bit) and stay there, and the verdict is taken again with
+//     the others as they are; when the count then does not fall, the rest
+//     of R is minimised again around them from where it is, and judged
+//     again (at most kRuleAttempts verdicts); else restore R bit for bit.
 //     Why minimise again: the rules know things the energy does not (vsdm
 //     map's surface floor of issue 13 is the validator of method 2), and a
 //     region's optimum places its free vertices for the slides it made. On
 //     brain_gmsh_2 (Gmsh) the optimum of every region around the last 4
 //     tets had none left, the floor refused 2-6 of its 10-70 slides, and
 //     with those put back alone every region kept at least 4; minimised
-//     again around them, the first region cleared all 4.
+//     again around them, the first region cleared all 4. Why judge as it
+//     is first: minimising again is not always better; on brain_boundary
+//     the regions of its third attempt's last 12 tets cleared them as they
+//     were and, minimised again, cleared none.
 //
 // The count of non-positive tets of the mesh is therefore monotone: it only
 // changes by a kept region, which lowers it. A non-positive tet with no
@@ -137,7 +141,7 @@ struct JamBreakerReport {
   std::size_t regions_kept = 0;     ///< of which kept (the count fell)
   std::size_t regions_refused_count = 0;  ///< refused: the exact count of the first optimum did not fall
   std::size_t regions_refused_rules = 0;  ///< refused by the slide rules (or by the count once minimised around what they sent back)
-  std::size_t rule_resolves = 0;    ///< of the kept regions: optimised again around vertices the rules sent back
+  std::size_t rule_resolves = 0;    ///< of the kept regions: minimised again around vertices the rules sent back
   std::size_t vertices_moved = 0;   ///< over the kept regions
   std::size_t slides = 0;           ///< of which sliding vertices
   std::size_t work = 0;
