@@ -75,7 +75,7 @@ TEST_CASE("prepare repairs order, island and chords, reports each, and check acc
   CHECK(ok.status == 0);
 }
 
-TEST_CASE("prepare --blunt-tips takes a structure's sharp tip out; check and prepare warn of it", "[cli][prepare]") {
+TEST_CASE("prepare --blunt-tips takes a structure's sharp tip out, and check and prepare warn of it", "[cli][prepare]") {
   // A 2^3 block with one tet glued on by a face (the repair test's spike):
   // a ball, sharp at the tet's far vertex (a Kuhn tet's solid angle there,
   // 1/48 or 1/16 of the sphere).

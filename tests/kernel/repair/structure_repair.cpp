@@ -349,7 +349,7 @@ TEST_CASE("random defects: every structure comes out valid, labels follow the re
   CHECK(repaired > 25);
 }
 
-TEST_CASE("phase 4 (blunt_share): a tet glued onto a box by one face leaves it; off by default; within the budget",
+TEST_CASE("phase 4 (blunt_share): a tet glued onto a box by one face leaves it, off by default, within the budget",
           "[structure_repair]") {
   // A 2x2x2 box of cells, and one tet of the cell beside it with a face on
   // the box: still one ball, but at the tet's far vertex the structure fills
