@@ -35,4 +35,17 @@ inline TetMesh labelled_cube(int n, const std::function<std::int32_t(int, int, i
   return m;
 }
 
+/// A Kuhn tet of cell (i, j, k) of an n^3 cube with three vertices on the
+/// cell's face x = i / n (-1 if none): labelled like the cells on the other
+/// side of that face, a spike glued onto them by one face.
+inline std::int32_t tet_on_low_x_face(const TetMesh& m, int n, int i, int j, int k) {
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    if (cell_of(m, t, n) != std::array<int, 3>{i, j, k}) continue;
+    int on_face = 0;
+    for (const std::int32_t v : m.tets[t]) on_face += std::abs(m.points[v][0] - static_cast<double>(i) / n) < 1e-12;
+    if (on_face == 3) return static_cast<std::int32_t>(t);
+  }
+  return -1;
+}
+
 }  // namespace vsdm::test

@@ -359,13 +359,7 @@ TEST_CASE("phase 4 (blunt_share): a tet glued onto a box by one face leaves it, 
   TetMesh m = labelled_cube(6, [](int i, int j, int k) {
     return i >= 2 && i <= 3 && j >= 2 && j <= 3 && k >= 2 && k <= 3 ? 12 : 1;
   });
-  std::int32_t spike = -1;
-  for (std::size_t t = 0; t < m.tets.size() && spike < 0; ++t) {
-    if (vsdm::test::cell_of(m, t, 6) != std::array<int, 3>{4, 2, 2}) continue;
-    int on_face = 0;
-    for (const std::int32_t v : m.tets[t]) on_face += std::abs(m.points[v][0] - 4.0 / 6) < 1e-12;
-    if (on_face == 3) spike = static_cast<std::int32_t>(t);
-  }
+  const std::int32_t spike = vsdm::test::tet_on_low_x_face(m, 6, 4, 2, 2);
   REQUIRE(spike >= 0);
   m.labels[spike] = 12;
   REQUIRE(structures_valid(m, {{12}}));

@@ -74,6 +74,34 @@ std::size_t oracle_unreachable(const TetMesh& m, const std::vector<JamRole>& rol
 
 bool same_bits(const Point3& a, const Point3& b) { return std::memcmp(&a, &b, sizeof(Point3)) == 0; }
 
+// The boundary triangles at each vertex of a ball.
+std::vector<std::vector<std::size_t>> triangles_around(const vsdm::test::BallMesh& b) {
+  std::vector<std::vector<std::size_t>> around(b.mesh.points.size());
+  for (std::size_t f = 0; f < b.boundary.size(); ++f)
+    for (std::int32_t v : b.boundary[f]) around[v].push_back(f);
+  return around;
+}
+
+// Method 2's slide rules on the sphere as a test writes them, but for
+// `accept` (each test's own): project and normal of the sphere, and the
+// positive boundary triangles around a vertex (by the rational oracle) as
+// the fold barrier. b, s and around must outlive the rules.
+vsdm::JamSlideRules sphere_rules(const vsdm::test::BallMesh& b, const vsdm::SphereTarget& s,
+                                 const std::vector<std::vector<std::size_t>>& around) {
+  vsdm::JamSlideRules rules;
+  rules.project = [&s](std::int32_t, const Point3& p) { return s.project(p); };
+  rules.normal = [&s](std::int32_t, const Point3& p) { return s.normal(p); };
+  rules.faces = [&b, &s, &around](std::int32_t v, std::vector<vsdm::JamFace>& out) {
+    for (std::size_t f : around[v]) {
+      const vsdm::Triangle& t = b.boundary[f];
+      if (vsdm::test::rational_orientation(s.centre(), b.mesh.points[t[0]], b.mesh.points[t[1]], b.mesh.points[t[2]]) ==
+          vsdm::Sign::Positive)
+        out.push_back({s.centre(), t});
+    }
+  };
+  return rules;
+}
+
 }  // namespace
 
 TEST_CASE("a tet with four fixed vertices: the breaker changes nothing and says so", "[jam_breaker]") {
@@ -203,20 +231,8 @@ TEST_CASE("sliding vertices stay on their sphere and no positive boundary triang
     if (b.surface_of[v] == 0) role[v] = JamRole::Slide;
   // The rules of method 2 as a test would write them: on the sphere, no
   // positive triangle folds (by the rational oracle).
-  std::vector<std::vector<std::size_t>> around(b.mesh.points.size());
-  for (std::size_t f = 0; f < b.boundary.size(); ++f)
-    for (std::int32_t v : b.boundary[f]) around[v].push_back(f);
-  vsdm::JamSlideRules rules;
-  rules.project = [&](std::int32_t, const Point3& p) { return s.project(p); };
-  rules.normal = [&](std::int32_t, const Point3& p) { return s.normal(p); };
-  rules.faces = [&](std::int32_t v, std::vector<vsdm::JamFace>& out) {
-    for (std::size_t f : around[v]) {
-      const vsdm::Triangle& t = b.boundary[f];
-      if (vsdm::test::rational_orientation(s.centre(), b.mesh.points[t[0]], b.mesh.points[t[1]], b.mesh.points[t[2]]) ==
-          vsdm::Sign::Positive)
-        out.push_back({s.centre(), t});
-    }
-  };
+  const std::vector<std::vector<std::size_t>> around = triangles_around(b);
+  vsdm::JamSlideRules rules = sphere_rules(b, s, around);
   std::size_t refusals = 0;
   rules.accept = [&](const std::vector<std::int32_t>& moved, const std::vector<Point3>& old) {
     std::vector<std::int32_t> refused;
@@ -283,20 +299,8 @@ TEST_CASE("vertices the slide rules send back stay put, and the region is optimi
   std::vector<JamRole> role(b.mesh.points.size(), JamRole::Free);
   for (std::size_t v = 0; v < role.size(); ++v)
     if (b.surface_of[v] == 0) role[v] = JamRole::Slide;
-  std::vector<std::vector<std::size_t>> around(b.mesh.points.size());
-  for (std::size_t f = 0; f < b.boundary.size(); ++f)
-    for (std::int32_t v : b.boundary[f]) around[v].push_back(f);
-  vsdm::JamSlideRules rules;
-  rules.project = [&](std::int32_t, const Point3& p) { return s.project(p); };
-  rules.normal = [&](std::int32_t, const Point3& p) { return s.normal(p); };
-  rules.faces = [&](std::int32_t v, std::vector<vsdm::JamFace>& out) {
-    for (std::size_t f : around[v]) {
-      const vsdm::Triangle& t = b.boundary[f];
-      if (vsdm::test::rational_orientation(s.centre(), b.mesh.points[t[0]], b.mesh.points[t[1]], b.mesh.points[t[2]]) ==
-          vsdm::Sign::Positive)
-        out.push_back({s.centre(), t});
-    }
-  };
+  const std::vector<std::vector<std::size_t>> around = triangles_around(b);
+  vsdm::JamSlideRules rules = sphere_rules(b, s, around);
   std::size_t asked = 0, refusals = 0;
   rules.accept = [&](const std::vector<std::int32_t>& moved, const std::vector<Point3>&) {
     ++asked;
