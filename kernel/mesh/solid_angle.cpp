@@ -28,4 +28,13 @@ double tet_solid_angle_approx(const TetMesh& mesh, std::size_t t, int at) {
   return tet_solid_angle_approx(mesh.points[k[at]], mesh.points[k[o[0]]], mesh.points[k[o[1]]], mesh.points[k[o[2]]]);
 }
 
+std::vector<double> solid_angle_shares_approx(const TetMesh& mesh, const std::vector<std::uint8_t>& in) {
+  std::vector<double> share(mesh.points.size(), 0.0);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    if (in[t])
+      for (int at = 0; at < 4; ++at) share[mesh.tets[t][at]] += tet_solid_angle_approx(mesh, t, at);
+  for (double& s : share) s /= 4 * 3.14159265358979323846;
+  return share;
+}
+
 }  // namespace vsdm

@@ -286,19 +286,12 @@ MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt, 
                            " % of the sphere around them; mapped onto a convex inner target, the tets outside "
                            "such a tip are squeezed)",
                        opt.max_ids);
+    const std::vector<double> shares = solid_angle_shares_approx(mesh, in);
     for (std::size_t v = 0; v < nv; ++v)
       if (mark[v]) {
         ++s.surface_vertices;
         if (topo.on_boundary(static_cast<std::int32_t>(v))) s.touches_outer = true;
-        double omega = 0;
-        for (const std::int32_t t : topo.one_ball(static_cast<std::int32_t>(v)))
-          if (in[t]) {
-            const Tet& k = mesh.tets[t];
-            int at = 0;
-            while (k[at] != static_cast<std::int32_t>(v)) ++at;
-            omega += tet_solid_angle_approx(mesh, static_cast<std::size_t>(t), at);
-          }
-        const double share = omega / (4 * 3.14159265358979323846);
+        const double share = shares[v];
         if (share < s.sharpest_share) s.sharpest_share = share, s.sharpest_vertex = static_cast<std::int32_t>(v);
         if (share < opt.sharp_share) {
           ++s.sharp_vertices;

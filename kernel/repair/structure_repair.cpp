@@ -632,23 +632,15 @@ void Repair::blunt_tips(std::size_t k) {
   double sharpest = 0.5;
   bool undone = false;
   for (;; ++rounds) {
-    std::vector<double> omega(nv, 0);
+    const Flags in = in_structure(k);
+    const std::vector<double> shares = solid_angle_shares_approx(mesh_, in);
     Flags inside(nv, 0), outside(nv, 0);
-    for (std::size_t t = 0; t < owner_.size(); ++t) {
-      const Tet& x = mesh_.tets[t];
-      for (int at = 0; at < 4; ++at) {
-        if (owner_[t] != kk) {
-          outside[x[at]] = 1;
-          continue;
-        }
-        inside[x[at]] = 1;
-        omega[x[at]] += tet_solid_angle_approx(mesh_, t, at);
-      }
-    }
+    for (std::size_t t = 0; t < owner_.size(); ++t)
+      for (const std::int32_t v : mesh_.tets[t]) (in[t] ? inside : outside)[v] = 1;
     Flags sharp(nv, 0);
     std::size_t count = 0;
     for (std::size_t v = 0; v < nv; ++v) {
-      const double share = omega[v] / (4 * 3.14159265358979323846);
+      const double share = shares[v];
       if (inside[v] && (outside[v] || topo_.on_boundary(static_cast<std::int32_t>(v))) && share < opt_.blunt_share) {
         sharp[v] = 1;
         ++count;

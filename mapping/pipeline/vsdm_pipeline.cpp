@@ -603,8 +603,8 @@ void Pipeline::v5(std::size_t attempt) {
   const unsigned per_run = std::max(1u, r_.threads / static_cast<unsigned>(std::max<std::size_t>(1, n)));
   auto run_one = [&](std::size_t k) {
     try {
-      results[k] = map_surface("v5", "IMS of LT " + std::to_string(k) + " (labels " + label_text(spec_.inner[k].labels) + ")",
-                               subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt, per_run);
+      const std::string name = "IMS of LT " + std::to_string(k) + " (labels " + label_text(spec_.inner[k].labels) + ")";
+      results[k] = map_surface("v5", name, subs[k], inner_[k], ct, opt_.seed + 5 + k + 1000 * attempt, per_run);
     } catch (const std::exception& e) {
       errors[k] = e.what();
     }

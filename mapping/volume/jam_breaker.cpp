@@ -113,7 +113,7 @@ double dot(const std::vector<Point3>& a, const std::vector<Point3>& b) {
 }
 
 // Verdicts per region: the slide rules may send vertices back this many
-// times (each time the region is optimised again around them).
+// times (and a region judged as it is after that may be minimised again).
 constexpr int kRuleAttempts = 8;
 
 class Breaker {
