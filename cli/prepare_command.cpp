@@ -135,6 +135,45 @@ std::string repairs_report(const StructureRepairResult& r, const std::vector<std
   return text;
 }
 
+// The corner cuts (kernel/repair/corner_cut.h): a line when a structure
+// touches the boundary somewhere, and the JSON object.
+std::string corners_report(const CornerCutResult& c, double ms, JsonWriter& j) {
+  const auto ids = [&](const std::vector<std::int32_t>& v) {
+    j.begin_array();
+    for (const std::int32_t x : v) j.value(static_cast<std::int64_t>(x));
+    j.end_array();
+  };
+  j.key("corners").begin_object();
+  j.key("contact_vertices").value(static_cast<std::uint64_t>(c.contact_vertices));
+  j.key("edge_contacts").value(static_cast<std::uint64_t>(c.edge_contacts));
+  j.key("cut").value(static_cast<std::uint64_t>(c.cut.size()));
+  j.key("cut_vertices");
+  ids(c.cut);
+  j.key("refused_vertices");
+  ids(c.refused);
+  j.key("structure_tets").value(static_cast<std::uint64_t>(c.structure_tets));
+  j.key("vertices_added").value(static_cast<std::uint64_t>(c.vertices_added));
+  j.key("tets_added").value(static_cast<std::uint64_t>(c.tets_added));
+  j.key("off_edge").value(static_cast<std::uint64_t>(c.off_edge));
+  j.key("tets_volume").value(c.tets_volume);
+  j.key("corners_volume").value(c.corners_volume);
+  j.key("milliseconds").value(ms);
+  j.end_object();
+  if (c.contact_vertices == 0) return {};
+  std::string text = "  corners    " + std::to_string(c.contact_vertices) + " boundary vertices in structure tets: " +
+                     std::to_string(c.cut.size()) + " cut (" + std::to_string(c.structure_tets) +
+                     " structure tets, volume " + fmt("%.4g", c.tets_volume) + ", their corners " +
+                     fmt("%.4g", c.corners_volume) + "; " + std::to_string(c.vertices_added) + " vertices and " +
+                     std::to_string(c.tets_added) + " tets added)";
+  if (c.edge_contacts) text += ", " + std::to_string(c.edge_contacts) + " touching along an edge or a face (left as they are)";
+  if (!c.refused.empty()) {
+    text += ", " + std::to_string(c.refused.size()) + " refused (a new tet would not be positive): vertices";
+    for (std::size_t i = 0; i < c.refused.size() && i < 20; ++i) text += " " + std::to_string(c.refused[i]);
+    if (c.refused.size() > 20) text += " ...";
+  }
+  return text + "\n";
+}
+
 }  // namespace
 
 PrepareJob prepare_job(const Options& o) {
@@ -153,6 +192,10 @@ PrepareJob prepare_job(const Options& o) {
   if (job.chords == "none") po.chords.reset();
   else po.chords = parse_chord_sides(job.chords);
   po.repair.max_share = o.double_value("max-relabel-share", po.repair.max_share, 0.0, 1.0);
+  if (o.flag("no-corner-cut")) po.corners.reset();
+  else po.corners->fraction = o.double_value("corner-fraction", po.corners->fraction, 0.0, 1.0);
+  if (po.corners && !(po.corners->fraction > 0 && po.corners->fraction < 1))
+    throw UsageError{"--corner-fraction must lie strictly between 0 and 1"};
   if (o.flag("blunt-tips")) po.repair.blunt_share = ValidationOptions{}.sharp_share;
   job.quiet = o.flag("quiet");
   job.max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
@@ -186,6 +229,9 @@ PrepareOutcome run_prepare_job(const PrepareJob& job) {
   j.key("max_relabel_share").value(po.repair.max_share);
   j.key("blunt_share").value(po.repair.blunt_share);
   j.key("chords").value(chords);
+  j.key("corner_cut").value(po.corners.has_value());
+  if (po.corners) j.key("corner_fraction").value(po.corners->fraction);
+  else j.key("corner_fraction").null();
   j.end_object();
   std::string text = "vsdm prepare " + in + " " + out + "\n";
   const auto finish = [&](const ModelOutcome& r) {
@@ -244,6 +290,8 @@ PrepareOutcome run_prepare_job(const PrepareJob& job) {
     j.key("reordered").value(static_cast<std::uint64_t>(r.orientation.reordered));
     j.end_object();
   }
+  if (r.corners_ran) text += corners_report(r.corners, 1000 * r.corners_seconds, j);
+  else j.key("corners").null();
   if (!r.structures.before.empty() || r.refusal == PrepareRefusal::None) {
     text += repairs_report(r.structures, po.structures, !r.ok(), max_ids, j);
     text += "  repairs    " + fmt("%.2f", r.repair_seconds) + " s\n";

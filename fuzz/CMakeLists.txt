@@ -53,6 +53,9 @@ vsdm_add_fuzzer(fuzz_chords vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # vsdm prepare (vertex order, structure repairs, chords with the boundary)
 # against its invariants in GMP rationals and validate_mesh.
 vsdm_add_fuzzer(fuzz_prepare vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# Corner cuts where a structure touches the boundary at a vertex, against
+# GMP rational volumes, a brute-force contact count and validate_mesh.
+vsdm_add_fuzzer(fuzz_corner_cut vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # Kernel regions of link polyhedra against a rational vertex-enumeration oracle.
 vsdm_add_fuzzer(fuzz_link_kernel vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 vsdm_add_fuzzer(fuzz_inr vsdm_io)

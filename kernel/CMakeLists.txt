@@ -30,6 +30,7 @@ add_library(vsdm_kernel
   repair/vertex_cover.cpp
   repair/structure_facts.cpp
   repair/structure_repair.cpp
+  repair/corner_cut.cpp
   repair/prepare.cpp
 )
 target_include_directories(vsdm_kernel PUBLIC ${PROJECT_SOURCE_DIR})

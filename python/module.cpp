@@ -211,7 +211,8 @@ std::string path_text(py::handle p, const char* what) {
 // --max-relabel-share 0.02; the tool's option reader checks them, with its
 // messages.
 py::dict prepare_py(py::handle input, py::handle output, py::handle inner, py::handle max_relabel_share,
-                    py::handle chords, py::handle max_ids, bool quiet, py::handle report, bool blunt_tips) {
+                    py::handle chords, py::handle max_ids, bool quiet, py::handle report, bool blunt_tips,
+                    bool corner_cut) {
   cli::Args args{path_text(input, "input"), path_text(output, "output")};
   for (const std::vector<std::int32_t>& s : label_sets(inner)) {
     std::string labels;
@@ -230,6 +231,7 @@ py::dict prepare_py(py::handle input, py::handle output, py::handle inner, py::h
   }
   if (quiet) args.push_back("--quiet");
   if (blunt_tips) args.push_back("--blunt-tips");
+  if (!corner_cut) args.push_back("--no-corner-cut");
   if (!report.is_none()) args.insert(args.end(), {"--report", path_text(report, "report")});
   const cli::PrepareJob job = cli::prepare_job(cli::Options(args, cli::command_spec("prepare")));  // UsageError: InputError
   cli::PrepareOutcome out;
@@ -403,12 +405,15 @@ exit status 4).)");
   m.def("prepare", &prepare_py, py::arg("input"), py::arg("output"), py::kw_only(), py::arg("inner") = py::none(),
         py::arg("max_relabel_share") = py::none(), py::arg("chords") = py::none(), py::arg("max_ids") = py::none(),
         py::arg("quiet") = false, py::arg("report") = py::none(), py::arg("blunt_tips") = false,
+        py::arg("corner_cut") = true,
         R"(prepare(input, output, *, inner=None, max_relabel_share=None, chords=None, max_ids=None, quiet=False,
-        report=None, blunt_tips=False) -> dict
+        report=None, blunt_tips=False, corner_cut=True) -> dict
 
 What `vsdm prepare INPUT OUTPUT` does (docs/prepare.md): a labelled tet mesh
 made elsewhere made mappable by vsdm map, changing as little as it can: the
-vertex order, each inner structure's surface repaired by relabelling within
+vertex order, where a structure touches the boundary at one vertex only the
+corners of its tets there cut off (corner_cut=False: --no-corner-cut; the
+report's 'corners'), each inner structure's surface repaired by relabelling within
 the budget max_relabel_share (default 0.01), with blunt_tips=True the tets
 at a structure's sharp tips taken out of it (--blunt-tips), the chords split (chords:
 'both', the default, 'outer' or 'none'); OUTPUT written, read back and

@@ -42,6 +42,7 @@ add_executable(test_kernel
   kernel/repair/vertex_cover.cpp
   kernel/repair/structure_facts.cpp
   kernel/repair/structure_repair.cpp
+  kernel/repair/corner_cut.cpp
   kernel/repair/prepare.cpp
 )
 target_link_libraries(test_kernel PRIVATE vsdm_test_main vsdm_kernel ${GMPXX_LIBRARY} ${GMP_LIBRARY})

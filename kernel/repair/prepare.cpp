@@ -93,11 +93,21 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
                                                                   std::to_string(shape.outer.euler())) +
                       "); prepare does not change the outer boundary");
 
-  // 4. Structure surfaces.
-  progress("repairing the structure surfaces");
   using Clock = std::chrono::steady_clock;
   const auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   auto t0 = Clock::now();
+  // 3b. Corner cuts: where a structure touches the boundary at a vertex
+  // alone, step 4 then relabels the corners of its tets there, not them.
+  if (options.corners && !options.structures.empty()) {
+    progress("cutting the corners where structures touch the boundary at a vertex");
+    r.corners = cut_corners(work, MeshTopology::build(work), options.structures, *options.corners);
+    r.corners_ran = true;
+    r.corners_seconds = since(t0);
+  }
+
+  // 4. Structure surfaces.
+  progress("repairing the structure surfaces");
+  t0 = Clock::now();
   {
     const MeshTopology topo = MeshTopology::build(work);
     StructureRepairOptions ro = options.repair;

@@ -12,6 +12,9 @@
 //    geometry, not order (refused: vsdm untangle);
 // 3. the mesh must be one component with a genus-0 boundary (prepare never
 //    changes the boundary);
+// 3b. corner cuts (corner_cut.h): where a structure touches the boundary
+//    at one vertex only, its tets there are cut short of it, so that step 4
+//    relabels their corners only;
 // 4. structure surfaces (structure_repair.h): relabelling, within the
 //    budget;
 // 5. chords (chords.h, with the outer boundary): afterwards every tet has a
@@ -23,7 +26,9 @@
 // check them with GMP rationals): old vertices keep their ids and bits;
 // the boundary keeps its triangles (new vertices are never on it); the
 // total signed volume is exactly that of the reoriented input; each
-// label's volume changes exactly by the volumes of the tets relabelled.
+// label's volume changes exactly by the volumes of the tets relabelled
+// (and by the rounding of the corner cuts' split points, CornerCutResult::
+// off_edge).
 
 #include <cstdint>
 #include <functional>
@@ -35,6 +40,7 @@
 #include "kernel/mesh/tet_mesh.h"
 #include "kernel/mesh/validation.h"
 #include "kernel/repair/chords.h"
+#include "kernel/repair/corner_cut.h"
 #include "kernel/repair/reorient.h"
 #include "kernel/repair/structure_repair.h"
 
@@ -43,6 +49,10 @@ namespace vsdm {
 struct PrepareOptions {
   /// The label sets of the internal structures (disjoint, non-empty).
   std::vector<std::vector<std::int32_t>> structures;
+  /// Corner cuts before the repairs (corner_cut.h); nullopt: none. They
+  /// change the mesh only where a structure touches the outer boundary at
+  /// a vertex alone.
+  std::optional<CornerCutOptions> corners = CornerCutOptions{};
   /// The structure repairs and their budget (1 % of a label's volume).
   StructureRepairOptions repair;
   /// Chord splits (both sides of each structure, and the outer boundary);
@@ -72,12 +82,14 @@ struct PrepareResult {
   bool order_inconsistent = false;  ///< the input's vertex order was mixed
   Census input_census;              ///< of the input as read (when indices were valid)
   ReorientResult orientation;       ///< reordered == 0 when nothing changed
+  bool corners_ran = false;
+  CornerCutResult corners;          ///< the relabelled ids of `structures` are of the mesh after the cuts
   StructureRepairResult structures;
   bool chords_ran = false;
   ChordSplitResult chords;
   MeshValidation output;            ///< of the result, with the structures
   Census output_census;
-  double repair_seconds = 0, chords_seconds = 0;  ///< wall time of steps 4 and 5
+  double corners_seconds = 0, repair_seconds = 0, chords_seconds = 0;  ///< wall time of steps 3b, 4 and 5
   bool ok() const { return refusal == PrepareRefusal::None; }
 };
 

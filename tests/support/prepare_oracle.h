@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "kernel/mesh/topology.h"
+#include "kernel/repair/corner_cut.h"
 #include "kernel/repair/prepare.h"
+#include "kernel/repair/reorient.h"
 #include "tests/support/exact_oracle.h"
 #include "tests/support/structure_oracle.h"
 
@@ -38,6 +40,35 @@ inline std::string prepare_violation(const TetMesh& in, const TetMesh& out, cons
   const std::size_t nv = in.points.size();
   if (out.points.size() < nv || std::memcmp(out.points.data(), in.points.data(), nv * sizeof(Point3)) != 0)
     return "an old vertex moved or vanished";
+  const auto det = [](const TetMesh& m, std::size_t t) {
+    const Tet& q = m.tets[t];
+    return rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]);
+  };
+  const auto label_volumes = [&](const TetMesh& m) {
+    std::map<std::int32_t, mpq_class> v;
+    for (std::size_t t = 0; t < m.tets.size(); ++t) v[m.labels[t]] += abs(det(m, t));
+    return v;
+  };
+  // The relabelled ids are of the mesh after the corner cuts: the cut is
+  // done again here (kernel/repair/corner_cut.h, tested on its own in
+  // tests/kernel/repair/corner_cut.cpp) and the relabelling checked against
+  // it; the total volume and the boundary still against the input.
+  TetMesh cut_mesh;
+  if (r.corners_ran && !r.corners.cut.empty()) {
+    cut_mesh = in;
+    reorient_consistently(cut_mesh);
+    CornerCutOptions co;
+    co.fraction = r.corners.fraction;
+    const CornerCutResult again = cut_corners(cut_mesh, MeshTopology::build(cut_mesh), structures, co);
+    if (again.cut != r.corners.cut || again.tets_added != r.corners.tets_added) return "the corner cut is not reproducible";
+    const std::size_t nc = cut_mesh.points.size();
+    if (out.points.size() < nc || std::memcmp(out.points.data(), cut_mesh.points.data(), nc * sizeof(Point3)) != 0)
+      return "a split point of the corner cuts moved or vanished";
+    // With every split point on its edge, each tet's parts keep its volume.
+    if (r.corners.off_edge == 0 && label_volumes(cut_mesh) != label_volumes(in))
+      return "the corner cut changed a label's volume with its points on their edges";
+  }
+  const TetMesh& before = cut_mesh.tets.empty() ? in : cut_mesh;
   if (out.labels.size() != out.tets.size()) return "labels and tets differ in number";
   if (unoriented_boundary(out) != unoriented_boundary(in)) return "the boundary triangles changed";
   std::set<Tet> old;
@@ -53,22 +84,14 @@ inline std::string prepare_violation(const TetMesh& in, const TetMesh& out, cons
   // Volumes: every output tet strictly positive; the total and each label's
   // exactly the input's, moved by the reported relabelling only.
   mpq_class total_in = 0, total_out = 0;
-  std::map<std::int32_t, mpq_class> expected, got;
-  const auto det = [](const TetMesh& m, std::size_t t) {
-    const Tet& q = m.tets[t];
-    return rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]);
-  };
-  for (std::size_t t = 0; t < in.tets.size(); ++t) {
-    const mpq_class v = abs(det(in, t));
-    total_in += v;
-    expected[in.labels[t]] += v;
-  }
+  std::map<std::int32_t, mpq_class> expected = label_volumes(before), got;
+  for (std::size_t t = 0; t < in.tets.size(); ++t) total_in += abs(det(in, t));
   std::set<std::int32_t> listed;
   for (const RelabelledTet& x : r.structures.relabelled) {
-    if (x.tet < 0 || static_cast<std::size_t>(x.tet) >= in.tets.size() || !listed.insert(x.tet).second)
+    if (x.tet < 0 || static_cast<std::size_t>(x.tet) >= before.tets.size() || !listed.insert(x.tet).second)
       return "a relabelled tet id is out of range or listed twice";
-    if (in.labels[x.tet] != x.old_label || x.new_label == x.old_label) return "a relabelled tet's old label is wrong";
-    const mpq_class v = abs(det(in, static_cast<std::size_t>(x.tet)));
+    if (before.labels[x.tet] != x.old_label || x.new_label == x.old_label) return "a relabelled tet's old label is wrong";
+    const mpq_class v = abs(det(before, static_cast<std::size_t>(x.tet)));
     expected[x.old_label] -= v;
     expected[x.new_label] += v;
   }
@@ -82,8 +105,8 @@ inline std::string prepare_violation(const TetMesh& in, const TetMesh& out, cons
   for (auto it = expected.begin(); it != expected.end();) it = it->second == 0 ? expected.erase(it) : std::next(it);
   if (got != expected) return "a label's volume changed by more or less than the reported relabelling";
   // Labels of the old tets: as the input's but where reported.
-  for (std::size_t t = 0; t < in.tets.size(); ++t)
-    if (!listed.count(static_cast<std::int32_t>(t)) && out.labels[t] != in.labels[t])
+  for (std::size_t t = 0; t < before.tets.size(); ++t)
+    if (!listed.count(static_cast<std::int32_t>(t)) && out.labels[t] != before.labels[t])
       return "tet " + std::to_string(t) + " changed label without being reported";
   for (const RelabelledTet& x : r.structures.relabelled)
     if (out.labels[x.tet] != x.new_label) return "tet " + std::to_string(x.tet) + " does not carry its reported label";
