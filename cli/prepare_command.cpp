@@ -135,15 +135,18 @@ std::string repairs_report(const StructureRepairResult& r, const std::vector<std
   return text;
 }
 
-// The corner cuts (kernel/repair/corner_cut.h): a line when a structure
-// touches the boundary somewhere, and the JSON object.
-std::string corners_report(const CornerCutResult& c, double ms, JsonWriter& j) {
+// The corner cuts (kernel/repair/corner_cut.h), tried because the repair
+// without them was refused (`because`): a line, and the JSON object.
+std::string corners_report(const CornerCutResult& c, bool kept, const std::string& because, double ms,
+                           JsonWriter& j) {
   const auto ids = [&](const std::vector<std::int32_t>& v) {
     j.begin_array();
     for (const std::int32_t x : v) j.value(static_cast<std::int64_t>(x));
     j.end_array();
   };
   j.key("corners").begin_object();
+  j.key("kept").value(kept);
+  j.key("because").value(because);
   j.key("contact_vertices").value(static_cast<std::uint64_t>(c.contact_vertices));
   j.key("edge_contacts").value(static_cast<std::uint64_t>(c.edge_contacts));
   j.key("cut").value(static_cast<std::uint64_t>(c.cut.size()));
@@ -159,9 +162,9 @@ std::string corners_report(const CornerCutResult& c, double ms, JsonWriter& j) {
   j.key("corners_volume").value(c.corners_volume);
   j.key("milliseconds").value(ms);
   j.end_object();
-  if (c.contact_vertices == 0) return {};
-  std::string text = "  corners    " + std::to_string(c.contact_vertices) + " boundary vertices in structure tets: " +
-                     std::to_string(c.cut.size()) + " cut (" + std::to_string(c.structure_tets) +
+  std::string text = "  corners    the repair was refused (" + because + "); " + std::to_string(c.contact_vertices) +
+                     " boundary vertices in structure tets: " + std::to_string(c.cut.size()) + " cut (" +
+                     std::to_string(c.structure_tets) +
                      " structure tets, volume " + fmt("%.4g", c.tets_volume) + ", their corners " +
                      fmt("%.4g", c.corners_volume) + "; " + std::to_string(c.vertices_added) + " vertices and " +
                      std::to_string(c.tets_added) + " tets added)";
@@ -171,6 +174,7 @@ std::string corners_report(const CornerCutResult& c, double ms, JsonWriter& j) {
     for (std::size_t i = 0; i < c.refused.size() && i < 20; ++i) text += " " + std::to_string(c.refused[i]);
     if (c.refused.size() > 20) text += " ...";
   }
+  if (!c.cut.empty()) text += kept ? "; the repair again, on the cut mesh:" : "; not kept: the repair is refused with them too";
   return text + "\n";
 }
 
@@ -290,7 +294,7 @@ PrepareOutcome run_prepare_job(const PrepareJob& job) {
     j.key("reordered").value(static_cast<std::uint64_t>(r.orientation.reordered));
     j.end_object();
   }
-  if (r.corners_ran) text += corners_report(r.corners, 1000 * r.corners_seconds, j);
+  if (r.corners_tried) text += corners_report(r.corners, r.corners_ran, r.corners_because, 1000 * r.corners_seconds, j);
   else j.key("corners").null();
   if (!r.structures.before.empty() || r.refusal == PrepareRefusal::None) {
     text += repairs_report(r.structures, po.structures, !r.ok(), max_ids, j);

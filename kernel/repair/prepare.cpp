@@ -95,26 +95,44 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
 
   using Clock = std::chrono::steady_clock;
   const auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  auto t0 = Clock::now();
-  // 3b. Corner cuts: where a structure touches the boundary at a vertex
-  // alone, step 4 then relabels the corners of its tets there, not them.
-  if (options.corners && !options.structures.empty()) {
-    progress("cutting the corners where structures touch the boundary at a vertex");
-    r.corners = cut_corners(work, MeshTopology::build(work), options.structures, *options.corners);
-    r.corners_ran = true;
-    r.corners_seconds = since(t0);
-  }
+  StructureRepairOptions ro = options.repair;
+  if (!ro.progress) ro.progress = progress;
+  const auto repair = [&](TetMesh& m) { return repair_structures(m, MeshTopology::build(m), options.structures, ro); };
 
-  // 4. Structure surfaces.
+  // 4. Structure surfaces (the repair leaves the mesh as it is when refused).
   progress("repairing the structure surfaces");
-  t0 = Clock::now();
-  {
-    const MeshTopology topo = MeshTopology::build(work);
-    StructureRepairOptions ro = options.repair;
-    if (!ro.progress) ro.progress = progress;
-    r.structures = repair_structures(work, topo, options.structures, ro);
-  }
+  auto t0 = Clock::now();
+  r.structures = repair(work);
   r.repair_seconds = since(t0);
+
+  // 4b. Corner cuts, only when the repair was refused: where a structure
+  // touches the boundary at a vertex alone, its tets there are cut short of
+  // it and the repair, run again, relabels their corners only. Where the
+  // repair fits without them the mesh keeps its connectivity, and the
+  // structure stays as far from the boundary as its tets were.
+  if (!r.structures.applied() && options.corners && !options.structures.empty()) {
+    progress("cutting the corners where structures touch the boundary at a vertex");
+    t0 = Clock::now();
+    TetMesh cut = work;
+    r.corners = cut_corners(cut, MeshTopology::build(work), options.structures, *options.corners);
+    r.corners_tried = true;
+    r.corners_because = r.structures.refused;
+    r.corners_seconds = since(t0);
+    if (!r.corners.cut.empty()) {
+      progress("repairing the structure surfaces after the corner cuts");
+      t0 = Clock::now();
+      StructureRepairResult again = repair(cut);
+      r.repair_seconds += since(t0);
+      if (again.applied()) {
+        work = std::move(cut);
+        r.structures = std::move(again);
+        r.corners_ran = true;
+      } else {
+        r.structures.refused += "; with the corners cut at " + std::to_string(r.corners.cut.size()) +
+                                " vertices, still: " + again.refused;
+      }
+    }
+  }
   if (!r.structures.applied()) return refuse(PrepareRefusal::StructureRepair, r.structures.refused);
 
   // 5. Chords, with the outer boundary.

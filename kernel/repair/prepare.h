@@ -12,11 +12,10 @@
 //    geometry, not order (refused: vsdm untangle);
 // 3. the mesh must be one component with a genus-0 boundary (prepare never
 //    changes the boundary);
-// 3b. corner cuts (corner_cut.h): where a structure touches the boundary
-//    at one vertex only, its tets there are cut short of it, so that step 4
-//    relabels their corners only;
 // 4. structure surfaces (structure_repair.h): relabelling, within the
-//    budget;
+//    budget; when that is refused, corner cuts (corner_cut.h): where a
+//    structure touches the boundary at one vertex only, its tets there are
+//    cut short of it, and the repair, run again, relabels their corners;
 // 5. chords (chords.h, with the outer boundary): afterwards every tet has a
 //    free vertex, unless a split was refused (reported);
 // 6. the result is validated again: every structure a genus-0 ball
@@ -49,9 +48,9 @@ namespace vsdm {
 struct PrepareOptions {
   /// The label sets of the internal structures (disjoint, non-empty).
   std::vector<std::vector<std::int32_t>> structures;
-  /// Corner cuts before the repairs (corner_cut.h); nullopt: none. They
-  /// change the mesh only where a structure touches the outer boundary at
-  /// a vertex alone.
+  /// Corner cuts (corner_cut.h) when the repairs are refused, to run them
+  /// again; nullopt: none. They change the mesh only where a structure
+  /// touches the outer boundary at a vertex alone.
   std::optional<CornerCutOptions> corners = CornerCutOptions{};
   /// The structure repairs and their budget (1 % of a label's volume).
   StructureRepairOptions repair;
@@ -82,14 +81,20 @@ struct PrepareResult {
   bool order_inconsistent = false;  ///< the input's vertex order was mixed
   Census input_census;              ///< of the input as read (when indices were valid)
   ReorientResult orientation;       ///< reordered == 0 when nothing changed
+  /// The corner cuts were made (the repair without them was refused, with
+  /// them it was not); the relabelled ids of `structures` are then of the
+  /// mesh after the cuts. `corners` holds the cuts also when they were
+  /// tried and did not help (the mesh is then refused).
   bool corners_ran = false;
-  CornerCutResult corners;          ///< the relabelled ids of `structures` are of the mesh after the cuts
+  bool corners_tried = false;  ///< cut_corners ran (the repair without it was refused)
+  std::string corners_because; ///< the refusal of the repair without the cuts, when tried
+  CornerCutResult corners;
   StructureRepairResult structures;
   bool chords_ran = false;
   ChordSplitResult chords;
   MeshValidation output;            ///< of the result, with the structures
   Census output_census;
-  double corners_seconds = 0, repair_seconds = 0, chords_seconds = 0;  ///< wall time of steps 3b, 4 and 5
+  double corners_seconds = 0, repair_seconds = 0, chords_seconds = 0;  ///< wall time of the steps
   bool ok() const { return refusal == PrepareRefusal::None; }
 };
 

@@ -164,17 +164,24 @@ TEST_CASE("a structure touching the boundary at one vertex keeps all but the cor
   CHECK(vsdm::test::structures_valid(repaired, {{12}}));
 }
 
-TEST_CASE("prepare relabels the corners only, 1/64 of what it relabels without the cut", "[corner_cut]") {
+TEST_CASE("prepare over the budget relabels the corners only, 1/64 of the tets uncut", "[corner_cut]") {
   std::int32_t v = -1;
   const TetMesh in = touching_at_a_vertex(false, v);
+  // Two whole tets are 2/26 of the structure, over the budget of 1 %: the
+  // corners are cut. With no cut, and a budget of 1, the tets leave it.
   const auto relabelled_volume = [&](bool cut) {
     TetMesh m = in;
     vsdm::PrepareOptions po;
     po.structures = {{12}};
-    po.repair.max_share = 1;
-    if (!cut) po.corners.reset();
+    if (!cut) {
+      po.corners.reset();
+      TetMesh refused = in;
+      CHECK(vsdm::prepare_mesh(refused, po).refusal == vsdm::PrepareRefusal::StructureRepair);
+      po.repair.max_share = 1;
+    }
     const vsdm::PrepareResult r = vsdm::prepare_mesh(m, po);
     REQUIRE(r.ok());
+    CHECK(r.corners_tried == cut);
     CHECK(vsdm::test::prepare_violation(in, m, r, po.structures) == "");
     CHECK(r.corners_ran == cut);
     CHECK(r.corners.cut.size() == (cut ? 1u : 0u));
@@ -189,6 +196,18 @@ TEST_CASE("prepare relabels the corners only, 1/64 of what it relabels without t
   const mpq_class with = relabelled_volume(true), without = relabelled_volume(false);
   CHECK(without > 0);
   CHECK(with * 64 == without);
+  // Within the budget uncut, nothing is cut: the same mesh as without.
+  TetMesh a = in, b = in;
+  vsdm::PrepareOptions po;
+  po.structures = {{12}};
+  po.repair.max_share = 1;
+  const vsdm::PrepareResult ra = vsdm::prepare_mesh(a, po);
+  po.corners.reset();
+  vsdm::prepare_mesh(b, po);
+  CHECK(!ra.corners_tried);
+  CHECK(a.points == b.points);
+  CHECK(a.tets == b.tets);
+  CHECK(a.labels == b.labels);
 }
 
 TEST_CASE("a structure touching the boundary along an edge is left to the relabelling", "[corner_cut]") {
@@ -273,8 +292,54 @@ TEST_CASE("corner cuts keep the mesh conforming, positive and its volume, on ran
     off_edge += r.off_edge;
   }
   // The cases above must have happened.
-  CHECK(cuts >= 20);
-  CHECK(edge_contacts >= 20);
+  CHECK(cuts >= 100);
+  CHECK(edge_contacts >= 100);
   CHECK(off_edge > 0);
   CHECK(exact_trials > 0);
+}
+
+TEST_CASE("prepare with corner cuts keeps its invariants on random spikes, orders and jitter", "[corner_cut]") {
+  std::mt19937_64 rng(4242);
+  std::size_t prepared = 0, cut = 0, off_edge = 0;
+  for (int trial = 0; trial < 18; ++trial) {
+    const int n = 4 + trial % 2;
+    vsdm::CubeMeshOptions o;
+    o.n = n;
+    o.jitter = trial % 3 ? 0.1 : 0.0;
+    o.seed = static_cast<std::uint64_t>(trial + 5);
+    TetMesh m = vsdm::make_cube_mesh(o);
+    const MeshTopology topo = MeshTopology::build(m);
+    std::uniform_real_distribution<double> u(0, 1);
+    // Structure 12: the tets with no boundary vertex (the block of inner
+    // cells), and at some boundary vertices the tets with no other boundary
+    // vertex, spikes glued to the block, each about 2 % of its volume: over
+    // the budget of 1 % uncut.
+    std::vector<std::uint8_t> spike(m.points.size(), 0);
+    for (std::size_t v = 0; v < m.points.size(); ++v)
+      spike[v] = topo.on_boundary(static_cast<std::int32_t>(v)) && u(rng) < 0.2;
+    for (std::size_t t = 0; t < m.tets.size(); ++t) {
+      const Tet& q = m.tets[t];
+      const auto on = std::count_if(q.begin(), q.end(), [&](std::int32_t w) { return topo.on_boundary(w); });
+      const bool at_spike = std::any_of(q.begin(), q.end(), [&](std::int32_t w) { return spike[w] != 0; });
+      m.labels[t] = on == 0 || (on == 1 && at_spike) ? 12 : 1;
+    }
+    if (trial % 3 == 1)
+      for (std::size_t t = 0; t < m.tets.size(); ++t) vsdm::flip_tet(m, t);
+    const TetMesh in = m;
+    vsdm::PrepareOptions po;
+    po.structures = {{12}};
+    const vsdm::PrepareResult r = vsdm::prepare_mesh(m, po);
+    INFO("trial " << trial << ": " << r.reason);
+    if (!r.ok()) {
+      CHECK(r.refusal == vsdm::PrepareRefusal::StructureRepair);
+      continue;
+    }
+    ++prepared;
+    cut += r.corners.cut.size();
+    off_edge += r.corners.off_edge;
+    CHECK(vsdm::test::prepare_violation(in, m, r, po.structures) == "");
+  }
+  CHECK(prepared >= 15);
+  CHECK(cut >= 60);
+  CHECK(off_edge > 0);
 }
