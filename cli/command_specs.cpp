@@ -102,8 +102,9 @@ std::vector<CommandSpec> make_specs() {
        {kInner,
         {"max-relabel-share", "S", "the largest share of any label's volume the repairs may relabel, 0 to 1 "
                                    "(default 0.01)"},
-        {"no-corner-cut", nullptr, "do not cut the corners of a structure's tets where it touches the boundary at "
-                                   "one vertex only (default: cut, so that only the corners are relabelled)"},
+        {"no-corner-cut", nullptr, "when the repairs are refused, do not try again with the corners of a "
+                                   "structure's tets cut off where it touches the boundary at one vertex only "
+                                   "(default: try, so that only the corners are relabelled)"},
         {"corner-fraction", "S", "where a corner's edges are split, as a share of their length from the boundary "
                                  "vertex, 0 to 1 exclusive (default 0.25)"},
         {"blunt-tips", nullptr, "where a structure's tets fill less than a tenth of the sphere around a surface "

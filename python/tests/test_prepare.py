@@ -195,6 +195,21 @@ def test_a_refusal_is_a_report_and_writes_nothing(prepared, tmp_path):
     assert not out.exists()
 
 
+def test_corner_cut_is_the_tools_option_and_cuts_nothing_within_the_budget(prepared, tmp_path):
+    d, _, r = prepared
+    assert r["options"]["corner_cut"] is True and r["options"]["corner_fraction"] == 0.25
+    assert r["corners"] is None  # the repair fit the budget: nothing was tried
+    off = vsdm.prepare(d / "in.mesh", tmp_path / "off.mesh", inner=[12, 51], max_relabel_share=0.5, quiet=True,
+                       corner_cut=False)
+    assert off["options"]["corner_cut"] is False and off["options"]["corner_fraction"] is None
+    assert (tmp_path / "off.mesh").read_bytes() == (d / "py.mesh").read_bytes()
+    # Over the budget, structure 51 touches the boundary along faces: no
+    # vertex to cut, the refusal says so.
+    refused = vsdm.prepare(d / "in.mesh", tmp_path / "no.mesh", inner=[12, 51], quiet=True)
+    assert refused["corners"]["cut"] == 0 and refused["corners"]["edge_contacts"] > 0
+    assert not refused["corners"]["kept"] and refused["exit_code"] == 3
+
+
 @pytest.mark.parametrize("kwargs,option", [
     ({"max_relabel_share": 2}, ["--max-relabel-share", "2"]),
     ({"chords": "sideways"}, ["--chords", "sideways"]),
