@@ -25,7 +25,7 @@
 // of volumes s^3, (1 - s), s (1 - s) and s^2 (1 - s) of the tet's; a tet
 // outside the structures around v is split along the edges it shares.
 // Being a sequence of edge splits, the result is conforming whatever the
-// geometry; every edge split is interior (a has no boundary vertex), so
+// geometry; every edge split is interior (a is not on the boundary), so
 // the boundary keeps its triangles, and every new vertex lies inside. Of
 // the structure's tets, only the corners keep v, and the repair then
 // relabels them (cause outer_contact): s^3 of the volume of the tets at v.
@@ -39,7 +39,9 @@
 // labels' volumes move by the rounding of p_a (counted in off_edge).
 //
 // A mesher may choose its connectivity, vSDM may not: this is for vsdm
-// prepare, never for vsdm map.
+// prepare, never for vsdm map; prepare cuts only when its repair without
+// the cuts is refused (prepare.h), since relabelled whole, the tets take the
+// structure farther from the boundary.
 
 #include <cstdint>
 #include <vector>
