@@ -128,8 +128,9 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
         r.structures = std::move(again);
         r.corners_ran = true;
       } else {
-        r.structures.refused += "; with the corners cut at " + std::to_string(r.corners.cut.size()) +
-                                " vertices, still: " + again.refused;
+        const std::size_t n = r.corners.cut.size();
+        r.structures.refused += "; with the corners cut at " + std::to_string(n) + (n == 1 ? " vertex" : " vertices") +
+                                ", still: " + again.refused;
       }
     }
   }
