@@ -38,6 +38,7 @@ add_library(vsdm_mapping
   certificate/surface_certificate.cpp
   certificate/map_certificate.cpp
   # pipeline/: v1-v8 end to end (vsdm map)
+  pipeline/surface_constraints.cpp
   pipeline/vsdm_pipeline.cpp
 )
 target_include_directories(vsdm_mapping PUBLIC ${PROJECT_SOURCE_DIR})
