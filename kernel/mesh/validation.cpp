@@ -295,6 +295,7 @@ MeshValidation validate_mesh(const TetMesh& mesh, const ValidationOptions& opt, 
         if (share < s.sharpest_share) s.sharpest_share = share, s.sharpest_vertex = static_cast<std::int32_t>(v);
         if (share < opt.sharp_share) {
           ++s.sharp_vertices;
+          s.sharp_ids.push_back(static_cast<std::int32_t>(v));
           sharp.add(static_cast<std::int64_t>(v));
         }
       }

@@ -42,6 +42,7 @@ struct StructureReport {
   /// (kernel/mesh/solid_angle.h). A convex inner target gives each about
   /// half, so the tets outside such a tip are squeezed (a warning, issue 13).
   std::size_t sharp_vertices = 0;
+  std::vector<std::int32_t> sharp_ids;  ///< those vertices, ascending
   double sharpest_share = 0.5;         ///< the smallest share (0.5: none below it, or no surface)
   std::int32_t sharpest_vertex = -1;
   std::vector<std::size_t> touches;    ///< indices of other structures sharing a vertex

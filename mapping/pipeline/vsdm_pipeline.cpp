@@ -89,6 +89,7 @@ class Pipeline {
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void correct(const std::string& name, bool with_inner);
+  std::string sharp_near(const std::vector<std::int32_t>& tets) const;
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void v5(std::size_t attempt);
   void inner_steps();
@@ -110,6 +111,7 @@ class Pipeline {
   std::vector<Triangle> oms_tris_;
   std::vector<std::uint8_t> oms_, constrained_;  // OMS; OMS or IMS
   VertexClasses classes_;
+  std::vector<std::vector<std::int32_t>> sharp_;  // per structure: its sharp surface vertices (validation)
 };
 
 void Pipeline::check_input() {
@@ -156,6 +158,7 @@ void Pipeline::check_input() {
       msg += "; vsdm prepare repairs the structures' surfaces by relabelling the fewest tets";
     throw VsdmInputError(msg);
   }
+  for (const StructureReport& s : val.structures) sharp_.push_back(s.sharp_ids);
   const Census c = exact_census(model_, *pool_);
   if (c.mirrored())
     throw VsdmInputError("every tet of the model is negative (exact predicates): its vertex order is mirrored; vsdm "
@@ -374,8 +377,33 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
   for (const StuckCluster& c : cr.stuck)
     st.notes.push_back("left: " + std::to_string(c.tets.size()) + " tets (first " + std::to_string(c.tets[0]) + "), " +
                        std::to_string(c.free_vertices) + " free vertices, " + std::to_string(c.tets_all_fixed) +
-                       " with four constrained vertices");
+                       " with four constrained vertices" + sharp_near(c.tets));
   stage_done(st, t0);
+}
+
+// Where a cluster of tets left lies at sharp tips of a structure (the
+// warning of validation): its tets' vertices and their neighbours, against
+// each structure's sharp vertices. On brain_tetgen_q12 and _a2 (TetGen) the
+// tets left are at the tips of putamen 51; a user reading the note knows
+// where to look (vsdm check names them; prepare --blunt-tips takes tets
+// there out of the structure).
+std::string Pipeline::sharp_near(const std::vector<std::int32_t>& tets) const {
+  std::vector<std::uint8_t> near(r_.mapped.points.size(), 0);
+  for (const std::int32_t t : tets)
+    for (const std::int32_t v : r_.mapped.tets[t])
+      for (const std::int32_t u : topo_.one_ball(v))
+        for (const std::int32_t w : r_.mapped.tets[u]) near[w] = 1;
+  std::string text;
+  for (std::size_t k = 0; k < sharp_.size(); ++k) {
+    std::string ids;
+    std::size_t n = 0;
+    for (const std::int32_t v : sharp_[k])
+      if (near[v]) ids += (n++ ? ", " : "") + std::to_string(v);
+    if (n)
+      text += "; next to " + std::to_string(n) + " sharp " + (n == 1 ? "vertex" : "vertices") + " of structure " +
+              label_text(spec_.inner[k].labels) + " (" + ids + ")";
+  }
+  return text;
 }
 
 VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<std::uint8_t>& fixed) {

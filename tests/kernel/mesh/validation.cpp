@@ -250,6 +250,15 @@ TEST_CASE("a structure's sharp surface vertices: none on a box, four on a single
   v = vsdm::validate_mesh(m, o);
   CHECK(v.structures[0].sharp_vertices == 8);
   CHECK(has_issue(v, "sharp_structure_vertex", 8));
+  // Named by id, ascending: the box's corners, x in {1, 3}, y and z in
+  // {1, 4} cells.
+  REQUIRE(v.structures[0].sharp_ids.size() == 8);
+  CHECK(std::is_sorted(v.structures[0].sharp_ids.begin(), v.structures[0].sharp_ids.end()));
+  for (const std::int32_t id : v.structures[0].sharp_ids) {
+    const vsdm::Point3& p = m.points[id];
+    const auto at = [](double x, double a, double b) { return std::fabs(5 * x - a) < 1e-9 || std::fabs(5 * x - b) < 1e-9; };
+    CHECK((at(p[0], 1, 3) && at(p[1], 1, 4) && at(p[2], 1, 4)));
+  }
   CHECK(v.valid());  // a warning, not an error
   CHECK(v.mappable_to_ball());
   // One Kuhn tet of a middle cell, (0,0,0) (1,0,0) (1,1,0) (1,1,1) in cell
@@ -271,6 +280,9 @@ TEST_CASE("a structure's sharp surface vertices: none on a box, four on a single
   o.sharp_share = 0.1;
   v = vsdm::validate_mesh(t, o);
   CHECK(v.structures[0].sharp_vertices == 4);
+  std::vector<std::int32_t> corners(t.tets[chosen].begin(), t.tets[chosen].end());
+  std::sort(corners.begin(), corners.end());
+  CHECK(v.structures[0].sharp_ids == corners);
   CHECK(v.structures[0].sharpest_share == Approx(1.0 / 48).epsilon(1e-12));
   CHECK(has_issue(v, "sharp_structure_vertex", 4));
 }
