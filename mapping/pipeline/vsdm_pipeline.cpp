@@ -18,6 +18,7 @@
 #include "mapping/volume/quality_optimization.h"
 #include "mapping/volume/relaxation.h"
 #include "mapping/target/sphere_target.h"
+#include "mapping/pipeline/surface_constraints.h"
 #include "mapping/volume/surface_correction.h"
 
 namespace vsdm {
@@ -68,124 +69,6 @@ std::string label_text(const std::vector<std::int32_t>& labels) {
   return s;
 }
 
-// A surface of the mesh (global ids) as a compact surface for mSDM.
-struct SubSurface {
-  std::vector<std::int32_t> global;        // local -> global
-  std::vector<std::int32_t> local;         // global -> local or -1
-  std::vector<Triangle> triangles;         // local ids
-};
-
-SubSurface sub_surface(std::size_t vertices, const std::vector<Triangle>& tris) {
-  SubSurface s;
-  s.local.assign(vertices, -1);
-  for (const Triangle& t : tris)
-    for (const std::int32_t v : t)
-      if (s.local[v] < 0) {
-        s.local[v] = static_cast<std::int32_t>(s.global.size());
-        s.global.push_back(v);
-      }
-  for (const Triangle& t : tris) s.triangles.push_back({s.local[t[0]], s.local[t[1]], s.local[t[2]]});
-  return s;
-}
-
-// The surface-stage constraint: tets whose four vertices are all
-// constrained keep their number of non-positive members around the moving
-// vertex from rising (DESIGN.md, hard cases).
-class ConstrainedTets {
- public:
-  ConstrainedTets(const TetMesh& mesh, const MeshTopology& topo, const std::vector<std::uint8_t>& constrained)
-      : mesh_(mesh), ball_(mesh.points.size()) {
-    for (std::size_t v = 0; v < mesh.points.size(); ++v) {
-      if (!constrained[v]) continue;
-      for (const std::int32_t t : topo.one_ball(static_cast<std::int32_t>(v))) {
-        bool all = true;
-        for (const std::int32_t w : mesh.tets[t]) all = all && constrained[w];
-        if (all) ball_[v].push_back(t);
-      }
-    }
-  }
-
-  // The validator of one mSDM run on `s` (positions of its vertices in the
-  // run's own array, the others from the mesh, which does not change while
-  // the run lasts).
-  MoveValidator validator(const SubSurface& s) const {
-    return [this, &s](std::int32_t lv, const Point3& proposed, const std::vector<Point3>& pos) {
-      const std::int32_t g = s.global[lv];
-      int before = 0, after = 0;
-      for (const std::int32_t t : ball_[g]) {
-        Point3 q[4];
-        int at = -1;
-        for (int k = 0; k < 4; ++k) {
-          const std::int32_t w = mesh_.tets[t][k];
-          q[k] = s.local[w] >= 0 ? pos[s.local[w]] : mesh_.points[w];
-          if (w == g) at = k;
-        }
-        before += orientation(q[0], q[1], q[2], q[3]) != Sign::Positive;
-        q[at] = proposed;
-        after += orientation(q[0], q[1], q[2], q[3]) != Sign::Positive;
-      }
-      return after <= before;
-    };
-  }
-
-  std::size_t non_positive() const {
-    std::size_t n = 0;
-    std::vector<std::int32_t> seen;
-    for (const auto& b : ball_)
-      for (const std::int32_t t : b) seen.push_back(t);
-    std::sort(seen.begin(), seen.end());
-    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-    for (const std::int32_t t : seen) n += tet_orientation(mesh_, static_cast<std::size_t>(t)) != Sign::Positive;
-    return n;
-  }
-
- private:
-  const TetMesh& mesh_;
-  std::vector<std::vector<std::int32_t>> ball_;
-};
-
-// The surface floor of issue 13 as Correction method 2's validator: a slide
-// never takes a surface triangle around the vertex below the floor nor
-// makes one below it worse (m4's rule, mapping/surface/msdm.h). The mapped
-// totals are those of the state it was made on (a slide changes them by
-// one ring's worth).
-class SurfaceFloor {
- public:
-  SurfaceFloor(const TetMesh& model, const TetMesh& mapped, const std::vector<ConstrainedSurface>& surfaces,
-               const AngleAreaOptions& floor)
-      : surfaces_(surfaces), area_floor_(floor.area_floor), angle_floor_(floor.angle_floor), refs_(mapped.points.size()) {
-    for (std::size_t s = 0; s < surfaces.size(); ++s) {
-      shape0_.push_back(face_shapes(model.points, surfaces[s].triangles));
-      const double total = total_area(shape0_.back());
-      for (FaceShape& f : shape0_.back()) f.area /= total;
-      total1_.push_back(total_area(face_shapes(mapped.points, surfaces[s].triangles)));
-      for (std::size_t f = 0; f < surfaces[s].triangles.size(); ++f)
-        for (const std::int32_t v : surfaces[s].triangles[f]) refs_[v].push_back({s, f});
-    }
-  }
-
-  bool accepts(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
-    return ring(v, p, x) >= 1.0 || ring(v, x[v], x) < 1.0;
-  }
-
- private:
-  double ring(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
-    double m = 1.0;
-    for (const auto& [s, f] : refs_[v]) {
-      const Triangle& t = surfaces_[s].triangles[f];
-      const FaceShape now = face_shape(t[0] == v ? p : x[t[0]], t[1] == v ? p : x[t[1]], t[2] == v ? p : x[t[2]]);
-      m = std::min(m, triangle_floor_ratio(shape0_[s][f], 1.0, now, total1_[s], area_floor_, angle_floor_));
-    }
-    return m;
-  }
-
-  const std::vector<ConstrainedSurface>& surfaces_;
-  double area_floor_, angle_floor_;
-  std::vector<std::vector<FaceShape>> shape0_;  // per surface: model shapes, areas as shares
-  std::vector<double> total1_;                  // per surface: mapped area
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> refs_;  // per vertex: (surface, triangle)
-};
-
 class Pipeline {
  public:
   Pipeline(const TetMesh& model, const VolumeTargetSpec& spec, const VsdmOptions& options)
@@ -206,6 +89,7 @@ class Pipeline {
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void correct(const std::string& name, bool with_inner);
+  std::string sharp_near(const std::vector<std::int32_t>& tets) const;
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void v5(std::size_t attempt);
   void inner_steps();
@@ -227,6 +111,7 @@ class Pipeline {
   std::vector<Triangle> oms_tris_;
   std::vector<std::uint8_t> oms_, constrained_;  // OMS; OMS or IMS
   VertexClasses classes_;
+  std::vector<std::vector<std::int32_t>> sharp_;  // per structure: its sharp surface vertices (validation)
 };
 
 void Pipeline::check_input() {
@@ -273,6 +158,7 @@ void Pipeline::check_input() {
       msg += "; vsdm prepare repairs the structures' surfaces by relabelling the fewest tets";
     throw VsdmInputError(msg);
   }
+  for (const StructureReport& s : val.structures) sharp_.push_back(s.sharp_ids);
   const Census c = exact_census(model_, *pool_);
   if (c.mirrored())
     throw VsdmInputError("every tet of the model is negative (exact predicates): its vertex order is mirrored; vsdm "
@@ -491,8 +377,33 @@ void Pipeline::correct(const std::string& name, bool with_inner) {
   for (const StuckCluster& c : cr.stuck)
     st.notes.push_back("left: " + std::to_string(c.tets.size()) + " tets (first " + std::to_string(c.tets[0]) + "), " +
                        std::to_string(c.free_vertices) + " free vertices, " + std::to_string(c.tets_all_fixed) +
-                       " with four constrained vertices");
+                       " with four constrained vertices" + sharp_near(c.tets));
   stage_done(st, t0);
+}
+
+// Where a cluster of tets left lies at sharp tips of a structure (the
+// warning of validation): its tets' vertices and their neighbours, against
+// each structure's sharp vertices. On brain_tetgen_q12 and _a2 (TetGen) the
+// tets left are at the tips of putamen 51; a user reading the note knows
+// where to look (vsdm check names them; prepare --blunt-tips takes tets
+// there out of the structure).
+std::string Pipeline::sharp_near(const std::vector<std::int32_t>& tets) const {
+  std::vector<std::uint8_t> near(r_.mapped.points.size(), 0);
+  for (const std::int32_t t : tets)
+    for (const std::int32_t v : r_.mapped.tets[t])
+      for (const std::int32_t u : topo_.one_ball(v))
+        for (const std::int32_t w : r_.mapped.tets[u]) near[w] = 1;
+  std::string text;
+  for (std::size_t k = 0; k < sharp_.size(); ++k) {
+    std::string ids;
+    std::size_t n = 0;
+    for (const std::int32_t v : sharp_[k])
+      if (near[v]) ids += (n++ ? ", " : "") + std::to_string(v);
+    if (n)
+      text += "; next to " + std::to_string(n) + " sharp " + (n == 1 ? "vertex" : "vertices") + " of structure " +
+              label_text(spec_.inner[k].labels) + " (" + ids + ")";
+  }
+  return text;
 }
 
 VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<std::uint8_t>& fixed) {
