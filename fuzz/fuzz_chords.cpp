@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/cube_placement.h"
 #include "fuzz/fuzz_bytes.h"
 #include "tests/support/exact_oracle.h"
 #include "kernel/repair/chords.h"
@@ -133,14 +134,9 @@ std::map<std::int32_t, mpq_class> label_volumes(const TetMesh& m) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes b(data, size);
-  vsdm::CubeMeshOptions o;
-  o.n = 2 + b.u8() % 3;
-  o.jitter = (b.u8() % 64) / 128.0;
-  o.seed = b.u8() | (b.u8() << 8);
+  const vsdm::CubeMeshOptions o = vsdm::fuzz::read_small_cube(b);
   const vsdm::ChordSides sides = b.u8() % 2 ? vsdm::ChordSides::Both : vsdm::ChordSides::Outer;
-  const int scale_exp = static_cast<int>(b.u8() % 61) - 30;
-  static const double kOffsets[] = {0.0, 1.0, 1e6, 1e12, 1e15};
-  const double offset = kOffsets[b.u8() % 5];
+  const vsdm::fuzz::Placement placement = vsdm::fuzz::read_placement(b, 30, 5);
   TetMesh m = vsdm::make_cube_mesh(o);
   std::vector<std::int32_t> cell_label(static_cast<std::size_t>(o.n * o.n * o.n));
   for (std::int32_t& l : cell_label) {
@@ -159,8 +155,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     m.labels[t] = cell_label[static_cast<std::size_t>((c[0] * o.n + c[1]) * o.n + c[2])];
   }
-  for (Point3& p : m.points)
-    for (double& x : p) x = std::ldexp(x, scale_exp) + offset;
+  vsdm::fuzz::place(m, placement);
 
   const std::vector<std::vector<std::int32_t>> structures{{12}, {51}};
   const vsdm::Chords found = vsdm::find_chords(m, vsdm::MeshTopology::build(m), structures);

@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/cube_placement.h"
 #include "fuzz/fuzz_bytes.h"
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/topology.h"
@@ -102,13 +103,8 @@ std::multiset<Tet> structure_tets_at(const TetMesh& m, std::int32_t v) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes b(data, size);
-  vsdm::CubeMeshOptions o;
-  o.n = 2 + b.u8() % 3;
-  o.jitter = (b.u8() % 64) / 128.0;
-  o.seed = b.u8() | (b.u8() << 8);
-  const int scale_exp = static_cast<int>(b.u8() % 61) - 30;
-  static const double kOffsets[] = {0.0, 1.0, 1e6, 1e12, 1e15};
-  const double offset = kOffsets[b.u8() % 5];
+  const vsdm::CubeMeshOptions o = vsdm::fuzz::read_small_cube(b);
+  const vsdm::fuzz::Placement placement = vsdm::fuzz::read_placement(b, 30, 5);
   static const double kFractions[] = {0.25, 0.5, 0.125, 1.0 / 3, 0.999, 1e-8, 1e-300};
   vsdm::CornerCutOptions co;
   co.fraction = kFractions[b.u8() % 7];
@@ -116,8 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double p0 = b.u8() / 255.0, p1 = b.u8() / 255.0, p2 = b.u8() / 1024.0;
   std::mt19937_64 rng(b.u8() | (b.u8() << 8));
   TetMesh m = vsdm::make_cube_mesh(o);
-  for (Point3& p : m.points)
-    for (double& x : p) x = std::ldexp(x, scale_exp) + offset;
+  vsdm::fuzz::place(m, placement);
   for (std::size_t t = 0; t < m.tets.size(); ++t)
     if (sgn(det(m, t)) <= 0) return 0;  // cut_corners requires positive tets
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);

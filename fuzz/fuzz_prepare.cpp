@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/cube_placement.h"
 #include "fuzz/fuzz_bytes.h"
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/repair/prepare.h"
@@ -51,9 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   o.n = 3 + b.u8() % 3;
   o.jitter = (b.u8() % 48) / 128.0;
   o.seed = b.u8();
-  const int scale_exp = static_cast<int>(b.u8() % 41) - 20;
-  static const double kOffsets[] = {0.0, 1.0, 1e6, 1e12};
-  const double offset = kOffsets[b.u8() % 4];
+  const vsdm::fuzz::Placement placement = vsdm::fuzz::read_placement(b, 20, 4);
   const int order = b.u8() % 3;  // 0 as made, 1 mirrored, 2 mixed
   static const double kShares[] = {0.01, 0.1, 1.0, 1e9};
   const double share = kShares[b.u8() % 4];
@@ -82,8 +81,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::size_t t = (b.u8() | (b.u8() << 8)) % m.tets.size();
     m.labels[t] = b.u8() % 2 ? 12 : 1;
   }
-  for (vsdm::Point3& p : m.points)
-    for (double& x : p) x = std::ldexp(x, scale_exp) + offset;
+  vsdm::fuzz::place(m, placement);
   // The geometric truth, before any flip: does a tet fail to be positive?
   bool non_positive = false;
   for (const vsdm::Tet& q : m.tets)

@@ -88,6 +88,13 @@ std::size_t structure_tets_at(const TetMesh& m, std::int32_t v) {
   return n;
 }
 
+// Nothing changed: the same points (bit for bit), tets and labels.
+void check_same_mesh(const TetMesh& a, const TetMesh& b) {
+  CHECK(a.points == b.points);
+  CHECK(a.tets == b.tets);
+  CHECK(a.labels == b.labels);
+}
+
 }  // namespace
 
 TEST_CASE("a structure touching the boundary at one vertex keeps all but the corners of its tets there",
@@ -205,9 +212,7 @@ TEST_CASE("prepare over the budget relabels the corners only, 1/64 of the tets u
   po.corners.reset();
   vsdm::prepare_mesh(b, po);
   CHECK(!ra.corners_tried);
-  CHECK(a.points == b.points);
-  CHECK(a.tets == b.tets);
-  CHECK(a.labels == b.labels);
+  check_same_mesh(a, b);
 }
 
 TEST_CASE("a structure touching the boundary along an edge is left to the relabelling", "[corner_cut]") {
@@ -221,9 +226,7 @@ TEST_CASE("a structure touching the boundary along an edge is left to the relabe
   CHECK(r.edge_contacts == 2);
   CHECK(r.cut.empty());
   CHECK(r.tets_added == 0);
-  CHECK(m.points == in.points);
-  CHECK(m.tets == in.tets);
-  CHECK(m.labels == in.labels);
+  check_same_mesh(m, in);
 }
 
 TEST_CASE("a corner cut that would flatten a tet is refused and changes nothing", "[corner_cut]") {
@@ -237,8 +240,7 @@ TEST_CASE("a corner cut that would flatten a tet is refused and changes nothing"
   CHECK(r.contact_vertices == 1);
   CHECK(r.cut.empty());
   CHECK(r.refused == std::vector<std::int32_t>{v});
-  CHECK(m.points == in.points);
-  CHECK(m.tets == in.tets);
+  check_same_mesh(m, in);
   o.fraction = 1;
   CHECK_THROWS_AS(vsdm::cut_corners(m, MeshTopology::build(m), {{12}}, o), std::invalid_argument);
 }
