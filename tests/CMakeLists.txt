@@ -106,6 +106,7 @@ add_executable(test_mapping
   mapping/metrics/map_quality.cpp
   mapping/certificate/surface_certificate.cpp
   mapping/certificate/map_certificate.cpp
+  mapping/pipeline/surface_constraints.cpp
   mapping/pipeline/vsdm_pipeline.cpp
 )
 target_link_libraries(test_mapping PRIVATE vsdm_test_main vsdm_mapping vsdm_io ${GMPXX_LIBRARY} ${GMP_LIBRARY})

@@ -77,7 +77,7 @@ SurfaceFloor::SurfaceFloor(const TetMesh& model, const TetMesh& mapped, const st
 }
 
 bool SurfaceFloor::accepts(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
-  return ring(v, p, x) >= 1.0 || ring(v, x[v], x) < 1.0;
+  return ring(v, p, x) >= std::min(1.0, ring(v, x[v], x));
 }
 
 double SurfaceFloor::ring(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {

@@ -6,9 +6,12 @@
 //   1 (DESIGN.md, hard cases), so a surface move may not raise the number
 //   of non-positive ones around the moving vertex.
 // - SurfaceFloor: Correction method 2's validator in v3 and v7, the
-//   surface floor of issue 13: a slide never takes a surface triangle
-//   around the vertex below the floor nor makes one below it worse (m4's
-//   rule, mapping/surface/msdm.h).
+//   surface floor of issue 13, m4's rule (mapping/surface/msdm.h): a slide
+//   never takes a surface triangle around the vertex below the floor, and
+//   where one is below it already, never lowers the worst of them. (Until
+//   stop 22 a vertex on a triangle below the floor could slide anywhere:
+//   on brain_tetgen_q12 v7 left 7 putamen triangles below 1/100 of their
+//   area share where v5 had left 2.)
 
 #include <cstddef>
 #include <cstdint>
@@ -61,8 +64,8 @@ class SurfaceFloor {
                const AngleAreaOptions& floor);
 
   /// Whether moving v to p (x: the current positions) keeps every
-  /// triangle around v at or above the floor, or v's ring was below it
-  /// already and gets no worse.
+  /// triangle around v at or above the floor or, where v's ring is below
+  /// it already, does not lower its worst triangle's ratio.
   bool accepts(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const;
 
  private:
