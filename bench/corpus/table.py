@@ -43,13 +43,17 @@ def gnu_time(path):
 
 
 def prepare_changes(prep):
-    """What vsdm prepare changed: tets reordered, tets relabelled, chord splits."""
+    """What vsdm prepare changed: tets reordered, corners cut, tets relabelled, chord splits."""
     if not prep:
         return "-"
     parts = []
     reordered = (prep.get("orientation") or {}).get("reordered") or 0
     if reordered:
         parts.append(f"{reordered} reordered")
+    corners = prep.get("corners") or {}
+    if corners.get("kept"):
+        n = corners["cut"]
+        parts.append(f"{n} corner{'' if n == 1 else 's'} cut (+{corners['vertices_added']} v, +{corners['tets_added']} t)")
     relabelled = prep.get("relabelled") or []
     if relabelled:
         parts.append(f"{len(relabelled)} relabelled")
