@@ -121,14 +121,6 @@ std::vector<Face> surface(const TetMesh& m, const std::vector<std::int32_t>& lab
   return s;
 }
 
-std::map<std::int32_t, mpq_class> label_volumes(const TetMesh& m) {
-  std::map<std::int32_t, mpq_class> v;
-  for (std::size_t t = 0; t < m.tets.size(); ++t) {
-    const auto& q = m.tets[t];
-    v[m.labels[t]] += vsdm::test::rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]);
-  }
-  return v;
-}
 
 }  // namespace
 
@@ -181,7 +173,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fail("a new tet is not strictly positive (rational orientation)");
     }
   }
-  if (label_volumes(s) != label_volumes(m)) fail("a label's rational volume changed");
+  if (vsdm::test::rational_label_volumes(s) != vsdm::test::rational_label_volumes(m)) fail("a label's rational volume changed");
   for (const auto& st : structures)
     if (surface(s, st) != surface(m, st)) fail("a structure's surface changed");
   if (surface(s, {1, 12, 51}) != surface(m, {1, 12, 51})) fail("the boundary changed");

@@ -56,17 +56,6 @@ using vsdm::TetMesh;
   __builtin_trap();
 }
 
-mpq_class det(const TetMesh& m, std::size_t t) {
-  const Tet& q = m.tets[t];
-  return vsdm::test::rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]);
-}
-
-std::map<std::int32_t, mpq_class> label_volumes(const TetMesh& m) {
-  std::map<std::int32_t, mpq_class> v;
-  for (std::size_t t = 0; t < m.tets.size(); ++t) v[m.labels[t]] += det(m, t);
-  return v;
-}
-
 // Boundary faces (sorted triples), by brute force: faces held by one tet.
 std::set<std::array<std::int32_t, 3>> boundary(const TetMesh& m) {
   std::map<std::array<std::int32_t, 3>, int> count;
@@ -114,7 +103,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   TetMesh m = vsdm::make_cube_mesh(o);
   vsdm::fuzz::place(m, placement);
   for (std::size_t t = 0; t < m.tets.size(); ++t)
-    if (sgn(det(m, t)) <= 0) return 0;  // cut_corners requires positive tets
+    if (sgn(vsdm::test::rational_tet_det(m, t)) <= 0) return 0;  // cut_corners requires positive tets
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
   std::uniform_real_distribution<double> u(0, 1);
   for (std::size_t t = 0; t < m.tets.size(); ++t) {
@@ -140,17 +129,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (boundary(m) != boundary(in)) fail("the boundary triangles changed");
   const std::set<Tet> old_tets(in.tets.begin(), in.tets.end());
   mpq_class total_in = 0, total_out = 0;
-  for (std::size_t t = 0; t < in.tets.size(); ++t) total_in += det(in, t);
+  for (std::size_t t = 0; t < in.tets.size(); ++t) total_in += vsdm::test::rational_tet_det(in, t);
   for (std::size_t t = 0; t < m.tets.size(); ++t) {
     const Tet& q = m.tets[t];
-    const mpq_class v = det(m, t);
+    const mpq_class v = vsdm::test::rational_tet_det(m, t);
     if (sgn(v) <= 0) fail("tet " + std::to_string(t) + " is not strictly positive (rational orientation)");
     total_out += v;
     if (std::none_of(q.begin(), q.end(), [&](std::int32_t w) { return w >= nv0; }) && !old_tets.count(q))
       fail("a tet without a new vertex is not one of the input's");
   }
   if (total_out != total_in) fail("the total volume changed");
-  if (r.off_edge == 0 && label_volumes(m) != label_volumes(in)) fail("a label's volume changed with every point on its edge");
+  if (r.off_edge == 0 && vsdm::test::rational_label_volumes(m) != vsdm::test::rational_label_volumes(in)) fail("a label's volume changed with every point on its edge");
 
   // The contact vertices by brute force.
   std::size_t contacts = 0, edges = 0;

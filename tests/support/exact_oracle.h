@@ -4,6 +4,8 @@
 // the truth the filtered predicates must reproduce.
 
 #include <cstddef>
+#include <cstdint>
+#include <map>
 
 #include <gmpxx.h>
 
@@ -28,6 +30,20 @@ inline mpq_class rational_det(const Point3& a, const Point3& b, const Point3& c,
 inline Sign rational_orientation(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
   const int s = sgn(rational_det(a, b, c, d));
   return s > 0 ? Sign::Positive : s < 0 ? Sign::Negative : Sign::Zero;
+}
+
+/// rational_det of tet t of m (six times its signed volume).
+inline mpq_class rational_tet_det(const TetMesh& m, std::size_t t) {
+  const Tet& q = m.tets[t];
+  return rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]);
+}
+
+/// Per label, the sum of its tets' rational_tet_det (six times its signed
+/// volume): what a split that keeps every label's region must keep.
+inline std::map<std::int32_t, mpq_class> rational_label_volumes(const TetMesh& m) {
+  std::map<std::int32_t, mpq_class> v;
+  for (std::size_t t = 0; t < m.tets.size(); ++t) v[m.labels[t]] += rational_tet_det(m, t);
+  return v;
 }
 
 /// The tets of m that are not strictly positive, by the rational sign.

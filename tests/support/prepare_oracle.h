@@ -40,13 +40,9 @@ inline std::string prepare_violation(const TetMesh& in, const TetMesh& out, cons
   const std::size_t nv = in.points.size();
   if (out.points.size() < nv || std::memcmp(out.points.data(), in.points.data(), nv * sizeof(Point3)) != 0)
     return "an old vertex moved or vanished";
-  const auto det = [](const TetMesh& m, std::size_t t) {
-    const Tet& q = m.tets[t];
-    return rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]);
-  };
   const auto label_volumes = [&](const TetMesh& m) {
     std::map<std::int32_t, mpq_class> v;
-    for (std::size_t t = 0; t < m.tets.size(); ++t) v[m.labels[t]] += abs(det(m, t));
+    for (std::size_t t = 0; t < m.tets.size(); ++t) v[m.labels[t]] += abs(rational_tet_det(m, t));
     return v;
   };
   // The relabelled ids are of the mesh after the corner cuts: the cut is
@@ -85,18 +81,18 @@ inline std::string prepare_violation(const TetMesh& in, const TetMesh& out, cons
   // exactly the input's, moved by the reported relabelling only.
   mpq_class total_in = 0, total_out = 0;
   std::map<std::int32_t, mpq_class> expected = label_volumes(before), got;
-  for (std::size_t t = 0; t < in.tets.size(); ++t) total_in += abs(det(in, t));
+  for (std::size_t t = 0; t < in.tets.size(); ++t) total_in += abs(rational_tet_det(in, t));
   std::set<std::int32_t> listed;
   for (const RelabelledTet& x : r.structures.relabelled) {
     if (x.tet < 0 || static_cast<std::size_t>(x.tet) >= before.tets.size() || !listed.insert(x.tet).second)
       return "a relabelled tet id is out of range or listed twice";
     if (before.labels[x.tet] != x.old_label || x.new_label == x.old_label) return "a relabelled tet's old label is wrong";
-    const mpq_class v = abs(det(before, static_cast<std::size_t>(x.tet)));
+    const mpq_class v = abs(rational_tet_det(before, static_cast<std::size_t>(x.tet)));
     expected[x.old_label] -= v;
     expected[x.new_label] += v;
   }
   for (std::size_t t = 0; t < out.tets.size(); ++t) {
-    const mpq_class v = det(out, t);
+    const mpq_class v = rational_tet_det(out, t);
     if (sgn(v) <= 0) return "tet " + std::to_string(t) + " of the output is not strictly positive";
     total_out += v;
     got[out.labels[t]] += v;

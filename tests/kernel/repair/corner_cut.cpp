@@ -36,20 +36,9 @@ namespace {
 
 using Structures = std::vector<std::vector<std::int32_t>>;
 
-mpq_class volume(const TetMesh& m, std::size_t t) {
-  const Tet& q = m.tets[t];
-  return vsdm::test::rational_det(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]);
-}
-
 mpq_class total_volume(const TetMesh& m) {
   mpq_class v = 0;
-  for (std::size_t t = 0; t < m.tets.size(); ++t) v += volume(m, t);
-  return v;
-}
-
-std::map<std::int32_t, mpq_class> label_volumes(const TetMesh& m) {
-  std::map<std::int32_t, mpq_class> v;
-  for (std::size_t t = 0; t < m.tets.size(); ++t) v[m.labels[t]] += volume(m, t);
+  for (std::size_t t = 0; t < m.tets.size(); ++t) v += vsdm::test::rational_tet_det(m, t);
   return v;
 }
 
@@ -136,7 +125,7 @@ TEST_CASE("a structure touching the boundary at one vertex keeps all but the cor
   CHECK(vsdm::exact_census(m).all_positive());
   CHECK(vsdm::test::unoriented_boundary(m) == vsdm::test::unoriented_boundary(in));
   CHECK(total_volume(m) == total_volume(in));
-  CHECK(label_volumes(m) == label_volumes(in));
+  CHECK(vsdm::test::rational_label_volumes(m) == vsdm::test::rational_label_volumes(in));
 
   // Of the structure's tets only the corners keep v, each 1/64 of its tet,
   // which keeps its id; no other structure tet has a boundary vertex.
@@ -147,8 +136,8 @@ TEST_CASE("a structure touching the boundary at one vertex keeps all but the cor
     if (holds(q, v)) {
       CHECK(t < in.tets.size());
       CHECK(std::count_if(q.begin(), q.end(), [&](std::int32_t w) { return w >= static_cast<std::int32_t>(in.points.size()); }) == 3);
-      corners += volume(m, t);
-      cut += volume(in, t);
+      corners += vsdm::test::rational_tet_det(m, t);
+      cut += vsdm::test::rational_tet_det(in, t);
     } else {
       CHECK(std::none_of(q.begin(), q.end(), [&](std::int32_t w) { return w < static_cast<std::int32_t>(topo.num_vertices()) && topo.on_boundary(w); }));
     }
@@ -165,7 +154,7 @@ TEST_CASE("a structure touching the boundary at one vertex keeps all but the cor
   for (const vsdm::RelabelledTet& x : sr.relabelled) {
     CHECK(x.cause == vsdm::RepairCause::OuterContact);
     CHECK(x.new_label == 1);
-    relabelled += volume(m, static_cast<std::size_t>(x.tet));
+    relabelled += vsdm::test::rational_tet_det(m, static_cast<std::size_t>(x.tet));
   }
   CHECK(relabelled * 64 == cut);
   CHECK(vsdm::test::structures_valid(repaired, {{12}}));
@@ -197,7 +186,7 @@ TEST_CASE("prepare over the budget relabels the corners only, 1/64 of the tets u
     TetMesh before = in;
     if (cut) vsdm::cut_corners(before, MeshTopology::build(before), po.structures);
     mpq_class sum = 0;
-    for (const vsdm::RelabelledTet& x : r.structures.relabelled) sum += volume(before, static_cast<std::size_t>(x.tet));
+    for (const vsdm::RelabelledTet& x : r.structures.relabelled) sum += vsdm::test::rational_tet_det(before, static_cast<std::size_t>(x.tet));
     return sum;
   };
   const mpq_class with = relabelled_volume(true), without = relabelled_volume(false);
@@ -277,7 +266,7 @@ TEST_CASE("corner cuts keep the mesh conforming, positive and its volume, on ran
     CHECK(vsdm::test::oracle_non_positive(m) == 0);
     CHECK(vsdm::test::unoriented_boundary(m) == vsdm::test::unoriented_boundary(in));
     CHECK(total_volume(m) == total_volume(in));
-    if (r.off_edge == 0) CHECK(label_volumes(m) == label_volumes(in));
+    if (r.off_edge == 0) CHECK(vsdm::test::rational_label_volumes(m) == vsdm::test::rational_label_volumes(in));
     if (n == 4 && o.jitter == 0) {
       ++exact_trials;
       CHECK(r.off_edge == 0);
