@@ -97,12 +97,12 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
   const auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   StructureRepairOptions ro = options.repair;
   if (!ro.progress) ro.progress = progress;
-  const auto repair = [&](TetMesh& m) { return repair_structures(m, MeshTopology::build(m), options.structures, ro); };
-
-  // 4. Structure surfaces (the repair leaves the mesh as it is when refused).
+  // 4. Structure surfaces (the repair leaves the mesh as it is when refused,
+  // so the corner cuts below start from the same topology).
   progress("repairing the structure surfaces");
   auto t0 = Clock::now();
-  r.structures = repair(work);
+  const MeshTopology topo = MeshTopology::build(work);
+  r.structures = repair_structures(work, topo, options.structures, ro);
   r.repair_seconds = since(t0);
 
   // 4b. Corner cuts, only when the repair was refused: where a structure
@@ -114,14 +114,14 @@ PrepareResult prepare_mesh(TetMesh& mesh, const PrepareOptions& options) {
     progress("cutting the corners where structures touch the boundary at a vertex");
     t0 = Clock::now();
     TetMesh cut = work;
-    r.corners = cut_corners(cut, MeshTopology::build(work), options.structures, *options.corners);
+    r.corners = cut_corners(cut, topo, options.structures, *options.corners);
     r.corners_tried = true;
     r.corners_because = r.structures.refused;
     r.corners_seconds = since(t0);
     if (!r.corners.cut.empty()) {
       progress("repairing the structure surfaces after the corner cuts");
       t0 = Clock::now();
-      StructureRepairResult again = repair(cut);
+      StructureRepairResult again = repair_structures(cut, MeshTopology::build(cut), options.structures, ro);
       r.repair_seconds += since(t0);
       if (again.applied()) {
         work = std::move(cut);
