@@ -77,7 +77,10 @@ SurfaceFloor::SurfaceFloor(const TetMesh& model, const TetMesh& mapped, const st
 }
 
 bool SurfaceFloor::accepts(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
-  return ring(v, p, x) >= std::min(1.0, ring(v, x[v], x));
+  // At or above the floor, or not below where the ring is now (asked only
+  // when needed: this runs for every trial slide).
+  const double after = ring(v, p, x);
+  return after >= 1.0 || after >= ring(v, x[v], x);
 }
 
 double SurfaceFloor::ring(std::int32_t v, const Point3& p, const std::vector<Point3>& x) const {
