@@ -18,6 +18,7 @@
 #include "mapping/metrics/volume_distortion.h"
 #include "mapping/rng.h"
 #include "tests/support/ball_mesh.h"
+#include "tests/support/crushed_ball.h"
 #include "tests/support/distortion_oracle.h"
 #include "tests/support/exact_oracle.h"
 
@@ -25,82 +26,12 @@ using vsdm::Point3;
 using vsdm::TetMesh;
 using vsdm::test::BallMesh;
 
-namespace {
-
-std::size_t folded(const std::vector<Point3>& pts, const std::vector<vsdm::Triangle>& tris, const Point3& centre) {
-  const std::vector<std::uint8_t> f = vsdm::test::oracle_folded(pts, tris, centre);
-  return static_cast<std::size_t>(std::count(f.begin(), f.end(), 1));
-}
-
-bool ball_positive(const TetMesh& m, const vsdm::MeshTopology& topo, std::int32_t v) {
-  for (const std::int32_t t : topo.one_ball(v)) {
-    const vsdm::Tet& k = m.tets[t];
-    if (vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) !=
-        vsdm::Sign::Positive)
-      return false;
-  }
-  return true;
-}
-
-// Moves v from x towards y (then through f(p), e.g. a projection) as far as
-// the exact oracle allows, by bisection on the share of the way: the ball
-// ends barely positive (and, with `fold_ok`, no boundary triangle folds).
-template <class F, class Ok>
-void crush(TetMesh& m, const vsdm::MeshTopology& topo, std::int32_t v, const Point3& y, F f, Ok ok) {
-  const Point3 x = m.points[v];
-  double lo = 0, hi = 1;
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    m.points[v] = f(Point3{x[0] + mid * (y[0] - x[0]), x[1] + mid * (y[1] - x[1]), x[2] + mid * (y[2] - x[2])});
-    (ball_positive(m, topo, v) && ok() ? lo : hi) = mid;
-  }
-  m.points[v] = f(Point3{x[0] + lo * (y[0] - x[0]), x[1] + lo * (y[1] - x[1]), x[2] + lo * (y[2] - x[2])});
-}
-
-// score = min(rho / 0.01, (eta' / eta) / 0.1) of every tet, from the metrics.
-double min_tet_score(const TetMesh& model, const TetMesh& mapped) {
-  const std::vector<double> rho = vsdm::volume_share_ratios(model, mapped);
-  const std::vector<double> q1 = vsdm::mean_ratios(mapped), q0 = vsdm::mean_ratios(model);
-  double s = INFINITY;
-  for (std::size_t t = 0; t < rho.size(); ++t) s = std::min(s, std::min(rho[t] / 0.01, q1[t] / q0[t] / 0.1));
-  return s;
-}
-
-double min_area_share(const TetMesh& model, const TetMesh& mapped, const std::vector<vsdm::Triangle>& tris) {
-  const vsdm::TriangleRatios r = vsdm::triangle_ratios(model.points, mapped.points, tris);
-  return *std::min_element(r.area_share.begin(), r.area_share.end());
-}
-
-struct Crushed {
-  BallMesh model, mapped;
-  vsdm::MeshTopology topo;
-};
-
-// A ball whose mapped copy has crushed tets around a few interior vertices
-// and crushed boundary triangles around a few boundary vertices.
-Crushed crushed_ball(const vsdm::SphereTarget& s, int n, std::uint64_t seed) {
-  Crushed c;
-  c.model = vsdm::test::sphere_ball(n, s);
-  c.mapped = c.model;
-  c.topo = vsdm::MeshTopology::build(c.model.mesh);
-  TetMesh& m = c.mapped.mesh;
-  vsdm::Rng rng(seed);
-  const Point3 centre = s.centre();
-  for (int k = 0; k < 12; ++k) {
-    const auto v = static_cast<std::int32_t>(rng.below(m.points.size()));
-    const std::vector<std::int32_t> link = vsdm::link_vertices(m, c.topo, v);
-    const Point3 y = m.points[link[rng.below(link.size())]];
-    if (c.model.surface_of[v] < 0) {
-      crush(m, c.topo, v, y, [](const Point3& p) { return p; }, [] { return true; });
-    } else {
-      crush(m, c.topo, v, y, [&](const Point3& p) { return s.project(p); },
-            [&] { return folded(m.points, c.model.boundary, centre) == 0; });
-    }
-  }
-  return c;
-}
-
-}  // namespace
+using vsdm::test::ball_positive;
+using vsdm::test::crushed_ball;
+using vsdm::test::Crushed;
+using vsdm::test::folded;
+using vsdm::test::min_area_share;
+using vsdm::test::min_tet_score;
 
 TEST_CASE("v9 raises crushed tets and triangles above the floors and keeps the certificate's conditions",
           "[quality_optimization]") {
