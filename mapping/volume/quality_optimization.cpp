@@ -9,8 +9,8 @@
 //     for each colour, its vertices v concurrently:
 //       trials(v) -> best by leximin of the capped ball scores, accepted
 //       only if exact positivity (and, constrained, no fold, on target)
-//   ends when nothing is below the goal, a pass moves nothing, or the
-//   budget runs out.
+//   ends when nothing is below the goal, a pass moves nothing, or the budget
+//   runs out; then the region lift (region_lift.h), and the polish.
 #include "mapping/volume/quality_optimization.h"
 
 #include <algorithm>
@@ -33,6 +33,7 @@
 #include "mapping/short_number.h"
 #include "mapping/target/tangent_basis.h"
 #include "mapping/volume/ball_distortion.h"
+#include "mapping/volume/region_lift.h"
 
 namespace vsdm {
 namespace {
@@ -126,9 +127,7 @@ class Optimizer {
 
   // Tet t's score from its volume and mean ratio.
   double score_of(std::size_t t, double vol, double eta) const {
-    const double rho = vol * inv_w1_ / share0_[t];
-    const double sigma = eta0_[t] > 0 ? eta / eta0_[t] : 1.0;
-    return std::min(rho / opt_.volume_share_floor, sigma / opt_.shape_floor);
+    return v9_tet_score(vol, inv_w1_, share0_[t], eta, eta0_[t], opt_.volume_share_floor, opt_.shape_floor);
   }
 
   // At the positions now (a trial's included).
@@ -195,17 +194,6 @@ class Optimizer {
   double ball_distortion(std::int32_t v, const DistortionCache& c, double bound = INFINITY,
                          double* parts = nullptr) const {
     return vsdm::ball_distortion(m_, topo_, share0_, inv_w1_, v, c, bound, parts);
-  }
-
-  // Leximin over the capped scores (a beats b by more than rounding at the
-  // first place where they differ): 1, b beats a: -1, equal: 0.
-  static int compare(const std::vector<double>& a, const std::vector<double>& b) {
-    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
-      const double tol = 1e-9 * std::max(std::fabs(a[i]), std::fabs(b[i]));
-      if (a[i] > b[i] + tol) return 1;
-      if (a[i] < b[i] - tol) return -1;
-    }
-    return 0;
   }
 
   bool ball_positive(std::int32_t v) const {
@@ -379,7 +367,7 @@ class Optimizer {
              (!guarded || ((!guard_angle_ || parts[0] <= parts0[0]) && (!guard_volume_ || parts[1] <= parts0[1])));
       } else {
         ball_scores(v, w.trial);
-        const int c = compare(w.trial, w.cur);
+        const int c = leximin_compare(w.trial, w.cur);
         raises = c > 0;
         // A raise needs its whole distortion (to rank the raises); a trial
         // of equal scores only whether it is below `less`.
@@ -487,6 +475,21 @@ class Optimizer {
 
   // The movable vertices that moved and their movable link vertices: where
   // the polish sweeps look.
+  // The region lift (region_lift.h) of the tets below the floors, worst
+  // first, over the movable free vertices; the balls it moved measured again.
+  RegionLiftReport lift() {
+    std::vector<std::uint8_t> free(m_.points.size(), 0), moved(m_.points.size(), 0);
+    for (std::size_t v = 0; v < free.size(); ++v) free[v] = movable_[v] && opt_.surface_of[v] < 0;
+    const RegionLiftReport r = lift_regions(m_, topo_, share0_, eta0_, inv_w1_, free, tet_scores_,
+                                            {opt_.volume_share_floor, opt_.shape_floor, opt_.goal, opt_.lift_seeds}, &moved);
+    for (std::size_t v = 0; v < moved.size(); ++v)
+      if (moved[v]) {
+        moved_[v] = 1;
+        for (const std::int32_t t : topo_.one_ball(static_cast<std::int32_t>(v))) measure(static_cast<std::size_t>(t));
+      }
+    return r;
+  }
+
   std::vector<std::int32_t> moved_region() const {
     std::vector<std::uint8_t> in(m_.points.size(), 0);
     for (std::size_t v = 0; v < m_.points.size(); ++v)
@@ -697,6 +700,10 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     rep.converged = moves == 0 || (last.tets_below_goal == 0 && last.triangles_below_goal == 0) ||
                     (above_floors && small_gain);
   }
+  if (opt.lift_seeds > 0 && last.tets_below_floor > 0) {  // the region lift
+    rep.lift = o.lift();
+    tick(rep.passes, rep.lift.steps, false, true);
+  }
   // Polish: where v9 moved, lower the distortion without lowering a capped
   // score, for polish_sweeps sweeps and then while Table 1's figures are
   // below the targets (up to max_polish_sweeps).
@@ -780,7 +787,8 @@ std::vector<std::string> quality_notes(const QualityOptimizationReport& r) {
               (r.budget_exhausted ? "; the work budget ran out" : "") + "; " + n(r.polish_sweeps) + " polish sweeps" +
               (r.polish_redone ? " (run again, " + n(r.guarded_sweeps) + " guarded: the first ended below v8's)" : "") +
               ", " + n(r.polish_moves) + " moves" +
-              (r.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""),
+              (r.below_figure_targets ? ", r_angle or r_vol still below v8's" : "") +
+              (r.lift.seeds ? "; " + lift_note(r.lift) : ""),
           "smallest tet score " + short_number(r.before.min_tet_score) + " -> " + short_number(r.after.min_tet_score) +
               ", triangle score " + short_number(r.before.min_triangle_score) + " -> " +
               short_number(r.after.min_triangle_score) +

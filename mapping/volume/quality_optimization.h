@@ -69,6 +69,7 @@
 
 #include "kernel/mesh/tet_mesh.h"
 #include "kernel/mesh/topology.h"
+#include "mapping/volume/region_lift.h"
 #include "mapping/volume/surface_correction.h"
 
 namespace vsdm {
@@ -125,6 +126,11 @@ struct QualityOptimizationOptions {
   /// raised r_vol 61.2 -> 72.0 % and lowered r_angle 58.2 -> 57.9 %, below
   /// v8's; guarded, 58.5 / 67.6 %.
   bool guard_figures = true;
+  /// After the passes, while tets are below the floors: the region lift
+  /// (region_lift.h) of up to this many of them, worst first, before the
+  /// polish (0: none). On a TetGen head (323k tets) the passes left 3 tets
+  /// below the floors at a score of 0.917 for their last 30 passes.
+  std::size_t lift_seeds = 64;
   std::size_t max_visits = 2000000;  ///< vertex visits in all (the work budget)
   double on_target_tolerance = 1e-12;  ///< times target.size()
   /// Threads (0: every core). The passes and sweeps move the vertices of
@@ -169,6 +175,7 @@ struct QualityOptimizationReport {
   std::size_t refused_sign = 0;       ///< best trials refused: a tet of the ball would not be positive (exact)
   std::size_t refused_fold = 0;       ///< ... a surface triangle would fold (exact)
   std::size_t refused_off_target = 0; ///< ... farther than the tolerance from the target
+  RegionLiftReport lift;              ///< the region lift after the passes (seeds 0: not run)
   bool converged = false;             ///< a pass moved nothing, nothing was below the goal, or min_gain (options)
   bool budget_exhausted = false;      ///< the passes (with their growth) or max_visits ran out first
   /// Tets below the floor before and at or above it after (what was raised).

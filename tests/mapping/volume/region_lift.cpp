@@ -1,0 +1,210 @@
+// mapping/volume/region_lift.h: v9's region lift raises tets below the
+// floors by moving the free vertices around them together. Checked against
+// a hand-computed octahedron (the volume shares of its eight tets are
+// 1 - |c|_1 at centre c), and on crushed balls by independent oracles: GMP
+// rational orientation of every tet, the figures of
+// mapping/metrics/tet_quality.h, bit-identity of the vertices that may not
+// move.
+#include "mapping/volume/region_lift.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include <catch2/catch.hpp>
+
+#include "kernel/exact/census.h"
+#include "kernel/exact/orientation.h"
+#include "kernel/mesh/topology.h"
+#include "mapping/metrics/tet_quality.h"
+#include "mapping/volume/quality_optimization.h"
+#include "tests/support/crushed_ball.h"
+#include "tests/support/exact_oracle.h"
+
+using vsdm::Point3;
+using vsdm::TetMesh;
+
+namespace {
+
+// v9's inputs for the lift, from the model and the mapped mesh.
+struct Shares {
+  std::vector<double> share0, eta0, scores;
+  double inv_total = 0;
+};
+
+Shares shares(const TetMesh& model, const TetMesh& m) {
+  Shares s;
+  double w0 = 0, w1 = 0;
+  for (const vsdm::Tet& k : model.tets) {
+    const double v = vsdm::signed_volume_approx(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]);
+    s.share0.push_back(v);
+    w0 += v;
+    s.eta0.push_back(vsdm::mean_ratio_magnitude(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]));
+    w1 += vsdm::signed_volume_approx(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]);
+  }
+  for (double& x : s.share0) x /= w0;
+  s.inv_total = 1 / w1;
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    const vsdm::Tet& k = m.tets[t];
+    const Point3 &a = m.points[k[0]], &b = m.points[k[1]], &c = m.points[k[2]], &d = m.points[k[3]];
+    s.scores.push_back(vsdm::v9_tet_score(vsdm::signed_volume_approx(a, b, c, d), s.inv_total, s.share0[t],
+                                          vsdm::mean_ratio_magnitude(a, b, c, d), s.eta0[t], 0.01, 0.1));
+  }
+  return s;
+}
+
+// The octahedron |x|_1 <= 1 as eight tets around a centre vertex (index 6).
+TetMesh octahedron(const Point3& centre) {
+  TetMesh m;
+  m.points = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, centre};
+  for (const std::int32_t x : {0, 1})
+    for (const std::int32_t y : {2, 3})
+      for (const std::int32_t z : {4, 5}) {
+        vsdm::Tet t{6, x, y, z};
+        // Positive orientation: odd sign flips swap two vertices.
+        if (((x == 1) + (y == 3) + (z == 5)) % 2 == 1) std::swap(t[2], t[3]);
+        m.tets.push_back(t);
+        m.labels.push_back(1);
+      }
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("the region lift raises an octahedron's crushed tet to the hand-computed floor", "[region_lift]") {
+  // Each tet is the cone from the centre c over a face s . x = 1 (s a sign
+  // vector): its volume is (1 - s . c) / 6, so with the model's centre at
+  // the origin its volume share ratio is 1 - s . c, the smallest 1 - |c|_1.
+  const TetMesh model = octahedron({0, 0, 0});
+  TetMesh m = octahedron({0.985, 0.006, 0.004});
+  REQUIRE(vsdm::exact_census(model).all_positive());
+  REQUIRE(vsdm::exact_census(m).all_positive());
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  const Shares s = shares(model, m);
+  const double l1_before = std::fabs(m.points[6][0]) + std::fabs(m.points[6][1]) + std::fabs(m.points[6][2]);
+  REQUIRE(1 - l1_before < 0.01);  // below the volume-share floor, by the formula
+  std::vector<std::uint8_t> movable(7, 0), moved;
+  movable[6] = 1;
+  const TetMesh before = m;
+  const vsdm::RegionLiftReport r =
+      vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, movable, s.scores, {}, &moved);
+  const Point3 c = m.points[6];
+  const double l1 = std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]);
+  INFO("centre " << c[0] << " " << c[1] << " " << c[2] << ", steps " << r.steps);
+  CHECK(1 - l1 >= 0.01);  // every tet at or above the floor, by the formula
+  CHECK(l1 < l1_before);
+  CHECK(r.seeds == 1);  // the one crushed tet; the lift raised it
+  CHECK(r.kept == 1);
+  CHECK(r.moved == 1);
+  CHECK(moved[6] == 1);
+  for (std::size_t v = 0; v < 6; ++v) CHECK(std::memcmp(&m.points[v], &before.points[v], sizeof(Point3)) == 0);
+  CHECK(vsdm::test::oracle_non_positive(m) == 0);
+  CHECK(r.evaluations > 0);
+  CHECK(vsdm::lift_note(r).find("region lift: 1 of 1 regions kept") == 0);
+}
+
+TEST_CASE("the region lift keeps every tet positive, never lowers the smallest score, moves only what may move",
+          "[region_lift]") {
+  const vsdm::SphereTarget sphere({0.1, 0.2, -0.3}, 1.5);
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, seed);
+    TetMesh& m = c.mapped.mesh;
+    REQUIRE(vsdm::exact_census(m).all_positive());
+    const Shares s = shares(c.model.mesh, m);
+    // Free vertices may move, but not every third of them, nor the boundary.
+    std::vector<std::uint8_t> movable(m.points.size(), 0);
+    for (std::size_t v = 0; v < m.points.size(); ++v) movable[v] = c.model.surface_of[v] < 0 && v % 3 != 0;
+    const TetMesh before = m;
+    const double min_before = vsdm::test::min_tet_score(c.model.mesh, m);
+    REQUIRE(min_before < 1);
+    std::vector<std::uint8_t> moved;
+    const vsdm::RegionLiftReport r =
+        vsdm::lift_regions(m, c.topo, s.share0, s.eta0, s.inv_total, movable, s.scores, {}, &moved);
+    INFO("seed " << seed << ": " << vsdm::lift_note(r));
+    CHECK(vsdm::test::oracle_non_positive(m) == 0);
+    const double min_after = vsdm::test::min_tet_score(c.model.mesh, m);
+    CHECK(min_after >= min_before);
+    std::size_t changed = 0;
+    for (std::size_t v = 0; v < m.points.size(); ++v) {
+      const bool same = std::memcmp(&m.points[v], &before.points[v], sizeof(Point3)) == 0;
+      if (!movable[v]) CHECK(same);
+      CHECK(moved[v] == !same);
+      changed += !same;
+    }
+    CHECK(changed == r.moved);
+    CHECK(r.kept <= r.seeds);
+    CHECK(r.seeds <= 64);
+    if (r.kept > 0) CHECK(r.steps >= r.kept);
+  }
+}
+
+TEST_CASE("the region lift raises what it can reach: crushed free vertices, their boundary fixed", "[region_lift]") {
+  // Only interior vertices are crushed (the boundary is left as the model's):
+  // every tet below the floors has a free vertex, and the lift raises the
+  // smallest score.
+  const vsdm::SphereTarget sphere({0, 0, 0}, 1.0);
+  std::size_t raised = 0;
+  for (const std::uint64_t seed : {5u, 6u, 7u}) {
+    vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, seed);
+    TetMesh& m = c.mapped.mesh;
+    for (std::size_t v = 0; v < m.points.size(); ++v)
+      if (c.model.surface_of[v] == 0) m.points[v] = c.model.mesh.points[v];
+    if (!vsdm::exact_census(m).all_positive()) continue;  // a boundary crush had made room for an interior one
+    const Shares s = shares(c.model.mesh, m);
+    std::vector<std::uint8_t> movable(m.points.size(), 0);
+    for (std::size_t v = 0; v < m.points.size(); ++v) movable[v] = c.model.surface_of[v] < 0;
+    const double min_before = vsdm::test::min_tet_score(c.model.mesh, m);
+    if (!(min_before < 1)) continue;
+    const vsdm::RegionLiftReport r = vsdm::lift_regions(m, c.topo, s.share0, s.eta0, s.inv_total, movable, s.scores, {});
+    const double min_after = vsdm::test::min_tet_score(c.model.mesh, m);
+    INFO("seed " << seed << ": " << min_before << " -> " << min_after << "; " << vsdm::lift_note(r));
+    CHECK(vsdm::test::oracle_non_positive(m) == 0);
+    CHECK(r.kept > 0);
+    CHECK(min_after > min_before);
+    raised += min_after > min_before;
+  }
+  CHECK(raised > 0);  // the seeds above do crush interior tets
+}
+
+TEST_CASE("v9 runs the region lift where its passes leave tets below the floors", "[region_lift]") {
+  const vsdm::SphereTarget sphere({0, 0, 0}, 1.0);
+  vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, 7);
+  std::vector<vsdm::ConstrainedSurface> surfaces{{&sphere, c.model.boundary}};
+  vsdm::QualityOptimizationOptions o;
+  o.surface_of = c.model.surface_of;
+  o.max_passes = 0;  // no pass: what moves, the lift moves
+  o.polish_sweeps = 0;
+  o.max_polish_sweeps = 0;
+  TetMesh with = c.mapped.mesh, without = c.mapped.mesh;
+  const vsdm::QualityOptimizationReport r = vsdm::optimize_quality(with, c.model.mesh, c.topo, surfaces, o);
+  o.lift_seeds = 0;
+  const vsdm::QualityOptimizationReport r0 = vsdm::optimize_quality(without, c.model.mesh, c.topo, surfaces, o);
+  REQUIRE(r.before.tets_below_floor > 0);
+  CHECK(r.passes == 0);
+  CHECK(r.lift.seeds > 0);
+  CHECK(r.lift.kept > 0);
+  // The worst tets of this ball have all four vertices on the boundary, out
+  // of the lift's reach; it raises others above the floors, lowers none.
+  INFO(r.before.tets_below_floor << " -> " << r.after.tets_below_floor << " below the floors; " << vsdm::lift_note(r.lift));
+  CHECK(r.after.tets_below_floor < r.before.tets_below_floor);
+  CHECK(r.after.min_tet_score >= r.before.min_tet_score);
+  CHECK(vsdm::test::min_tet_score(c.model.mesh, with) == Approx(r.after.min_tet_score).epsilon(1e-9));
+  CHECK(vsdm::test::oracle_non_positive(with) == 0);
+  CHECK(vsdm::quality_notes(r)[0].find("region lift: ") != std::string::npos);
+  // Without the lift nothing moves, and the note says nothing of it.
+  CHECK(r0.lift.seeds == 0);
+  CHECK(without.points == c.mapped.mesh.points);
+  CHECK(vsdm::quality_notes(r0)[0].find("region lift") == std::string::npos);
+}
+
+TEST_CASE("the region lift refuses sizes that do not match the mesh", "[region_lift]") {
+  const TetMesh model = octahedron({0, 0, 0});
+  TetMesh m = octahedron({0.5, 0, 0});
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  const Shares s = shares(model, m);
+  std::vector<std::uint8_t> movable(7, 1);
+  CHECK_THROWS_AS(vsdm::lift_regions(m, topo, {0.1}, s.eta0, s.inv_total, movable, s.scores, {}), std::invalid_argument);
+  CHECK_THROWS_AS(vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, {1, 1}, s.scores, {}), std::invalid_argument);
+  CHECK_THROWS_AS(vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, movable, {0.5}, {}), std::invalid_argument);
+  CHECK(m.points == octahedron({0.5, 0, 0}).points);
+}
