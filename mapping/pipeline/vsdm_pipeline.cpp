@@ -616,9 +616,9 @@ void Pipeline::v9() {
       for (const std::int32_t v : t) qo.surface_of[v] = static_cast<std::int32_t>(k + 1);
   }
   qo.progress = [&](const QualityOptimizationOptions::Progress& p) {
-    const std::string what = (p.polish ? "polish sweep " : "pass ") + std::to_string(p.pass);
-    progress("v9", p.polish || p.pass > qo.max_passes ? -1 : static_cast<double>(p.pass - (p.done ? 0 : 1)) / static_cast<double>(qo.max_passes),
-             what + (p.done ? ": " : " (running): ") + std::to_string(p.moves) + " moves, " +
+    const std::string what = p.lift ? "region lift" : (p.polish ? "polish sweep " : "pass ") + std::to_string(p.pass);
+    progress("v9", p.polish || p.lift || p.pass > qo.max_passes ? -1 : static_cast<double>(p.pass - (p.done ? 0 : 1)) / static_cast<double>(qo.max_passes),
+             what + (p.done ? ": " : " (running): ") + std::to_string(p.moves) + (p.lift ? " steps, " : " moves, ") +
                  std::to_string(p.visits) + " visits; " + std::to_string(p.below_floor) +
                  " elements below the floors, smallest score " + fmt(p.min_score));
   };

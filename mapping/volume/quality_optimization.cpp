@@ -610,7 +610,7 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
   QualityScores last = rep.before;
   // At the end of a pass or sweep (done): the scores now, and progress;
   // within one: progress with the last scores.
-  const auto tick = [&](std::size_t pass, std::size_t moves, bool polish, bool done) {
+  const auto tick = [&](std::size_t pass, std::size_t moves, bool polish, bool done, bool lift = false) {
     if (done) {
       o.refresh_totals();
       last = o.scores();
@@ -618,7 +618,7 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     if (opt.progress)
       opt.progress({pass, rep.visits, moves, last.tets_below_floor + last.triangles_below_floor,
                   last.tets_below_goal + last.triangles_below_goal, std::min(last.min_tet_score, last.min_triangle_score),
-                  polish, done});
+                  polish, lift, done});
   };
   // The vertices of `order` visited colour by colour (first-fit in that
   // order, so the early vertices take the early colours), the vertices of a
@@ -702,7 +702,7 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
   }
   if (opt.lift_seeds > 0 && last.tets_below_floor > 0) {  // the region lift
     rep.lift = o.lift();
-    tick(rep.passes, rep.lift.steps, false, true);
+    tick(rep.passes, rep.lift.steps, false, true, true);
   }
   // Polish: where v9 moved, lower the distortion without lowering a capped
   // score, for polish_sweeps sweeps and then while Table 1's figures are

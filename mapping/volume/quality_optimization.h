@@ -144,6 +144,7 @@ struct QualityOptimizationOptions {
     std::size_t below_floor = 0, below_goal = 0;
     double min_score = 0;
     bool polish = false;  ///< a polish sweep (else a max-min pass)
+    bool lift = false;    ///< the region lift (moves: its steps kept)
     bool done = false;    ///< the pass or sweep is complete
   };
   /// After every pass and sweep, and every 4096 visits within one (so that

@@ -149,7 +149,7 @@ TEST_CASE("v9 stops early only above the floors, when a pass gains less than min
   std::vector<std::size_t> below;
   std::vector<double> smallest;
   o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
-    if (p.done && !p.polish) below.push_back(p.below_floor), smallest.push_back(p.min_score);
+    if (p.done && !p.polish && !p.lift) below.push_back(p.below_floor), smallest.push_back(p.min_score);
   };
   TetMesh full = c.mapped.mesh;
   const vsdm::QualityOptimizationReport rf = vsdm::optimize_quality(full, c.model.mesh, c.topo, surfaces, o);
@@ -220,7 +220,7 @@ TEST_CASE("v9's pass budget grows only while the elements below the floors get f
   o.goal = 1.0;
   std::vector<std::size_t> below;  // elements below the floors after each pass
   o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
-    if (p.done && !p.polish) below.push_back(p.below_floor);
+    if (p.done && !p.polish && !p.lift) below.push_back(p.below_floor);
   };
   TetMesh m = c.mapped.mesh;
   const vsdm::QualityOptimizationReport r = vsdm::optimize_quality(m, c.model.mesh, c.topo, surfaces, o);

@@ -175,8 +175,16 @@ TEST_CASE("v9 runs the region lift where its passes leave tets below the floors"
   o.max_passes = 0;  // no pass: what moves, the lift moves
   o.polish_sweeps = 0;
   o.max_polish_sweeps = 0;
+  std::vector<vsdm::QualityOptimizationOptions::Progress> lifts;  // the lift's progress reports
+  o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
+    if (p.lift) lifts.push_back(p);
+  };
   TetMesh with = c.mapped.mesh, without = c.mapped.mesh;
   const vsdm::QualityOptimizationReport r = vsdm::optimize_quality(with, c.model.mesh, c.topo, surfaces, o);
+  REQUIRE(lifts.size() == 1);
+  CHECK(lifts[0].done);
+  CHECK(lifts[0].moves == r.lift.steps);
+  CHECK(lifts[0].below_floor == r.after.tets_below_floor + r.after.triangles_below_floor);
   o.lift_seeds = 0;
   const vsdm::QualityOptimizationReport r0 = vsdm::optimize_quality(without, c.model.mesh, c.topo, surfaces, o);
   REQUIRE(r.before.tets_below_floor > 0);
@@ -192,6 +200,7 @@ TEST_CASE("v9 runs the region lift where its passes leave tets below the floors"
   CHECK(vsdm::test::oracle_non_positive(with) == 0);
   CHECK(vsdm::quality_notes(r)[0].find("region lift: ") != std::string::npos);
   // Without the lift nothing moves, and the note says nothing of it.
+  CHECK(lifts.size() == 1);
   CHECK(r0.lift.seeds == 0);
   CHECK(without.points == c.mapped.mesh.points);
   CHECK(vsdm::quality_notes(r0)[0].find("region lift") == std::string::npos);
