@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "kernel/exact/orientation.h"
@@ -49,7 +50,7 @@ class Lift {
         kept = true;
       }
       for (std::size_t i = 0; i < r_.size(); ++i)
-        if (m_.points[r_[i]] != start[i]) moved.push_back(r_[i]);
+        if (std::memcmp(&m_.points[r_[i]], &start[i], sizeof(Point3)) != 0) moved.push_back(r_[i]);  // bits: -0.0 + 0.0 is 0.0
     }
     for (const std::int32_t v : r_) slot_[v] = -1;
     for (const std::int32_t t : e_) in_e_[t] = 0;
