@@ -27,11 +27,11 @@
 #include <vector>
 
 #include "fuzz/correction_checks.h"
-#include "kernel/exact/orientation.h"
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/volume/region_lift.h"
+#include "tests/support/crushed_ball.h"
 
 namespace {
 
@@ -97,28 +97,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   opt.max_steps = 1 + b.u8() % 24;
   opt.softness = 0.5 + b.u8() / 4.0;
 
-  // v9's inputs: model shares and mean ratios, the mapped total, the scores.
-  std::vector<double> share0, eta0, scores;
-  double w0 = 0, w1 = 0;
-  for (const vsdm::Tet& k : model.tets) {
-    share0.push_back(vsdm::signed_volume_approx(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]));
-    w0 += share0.back();
-    eta0.push_back(vsdm::mean_ratio_magnitude(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]));
-    w1 += vsdm::signed_volume_approx(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]);
-  }
-  for (double& x : share0) x /= w0;
-  for (std::size_t t = 0; t < m.tets.size(); ++t) {
-    const vsdm::Tet& k = m.tets[t];
-    const Point3 &p = m.points[k[0]], &q = m.points[k[1]], &r = m.points[k[2]], &s = m.points[k[3]];
-    scores.push_back(vsdm::v9_tet_score(vsdm::signed_volume_approx(p, q, r, s), 1 / w1, share0[t],
-                                        vsdm::mean_ratio_magnitude(p, q, r, s), eta0[t], opt.volume_share_floor,
-                                        opt.shape_floor));
-  }
-
+  const vsdm::test::V9Inputs in = vsdm::test::v9_inputs(model, m, opt.volume_share_floor, opt.shape_floor);
   const TetMesh input = m;
   const std::size_t bad_before = rational_non_positive(input);
   std::vector<std::uint8_t> moved;
-  const vsdm::RegionLiftReport r = vsdm::lift_regions(m, topo, share0, eta0, 1 / w1, movable, scores, opt, &moved);
+  const vsdm::RegionLiftReport r =
+      vsdm::lift_regions(m, topo, in.share0, in.eta0, in.inv_total, movable, in.scores, opt, &moved);
   static const bool verbose = std::getenv("VSDM_FUZZ_VERBOSE") != nullptr;
   if (verbose) std::fprintf(stderr, "n=%d, %zu non-positive: %s\n", co.n, bad_before, vsdm::lift_note(r).c_str());
 
@@ -144,7 +128,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (after < before - 1e-8 * std::fabs(before)) fail("the smallest score fell");
   }
   TetMesh again = input;
-  vsdm::lift_regions(again, topo, share0, eta0, 1 / w1, movable, scores, opt);
+  vsdm::lift_regions(again, topo, in.share0, in.eta0, in.inv_total, movable, in.scores, opt);
   if (std::memcmp(again.points.data(), m.points.data(), nv * sizeof(Point3)) != 0)
     fail("a second run on the same input differs");
   return 0;

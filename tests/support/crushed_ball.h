@@ -2,18 +2,21 @@
 // Crushed balls for the tests of v9 and its region lift: the ball of a
 // sphere whose mapped copy has crushed tets around a few interior vertices
 // and crushed boundary triangles around a few boundary vertices, each
-// crushed as far as the exact (GMP) oracle allows; and the figures the
-// tests compare, from mapping/metrics (independent of v9's own scores).
+// crushed as far as the exact (GMP) oracle allows; the figures the tests
+// compare, from mapping/metrics (independent of v9's own scores); and the
+// region lift's inputs (v9's per-tet model shares, mean ratios and scores).
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "kernel/exact/orientation.h"
 #include "kernel/mesh/topology.h"
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/rng.h"
 #include "mapping/target/sphere_target.h"
+#include "mapping/volume/region_lift.h"
 #include "tests/support/ball_mesh.h"
 #include "tests/support/exact_oracle.h"
 
@@ -92,5 +95,34 @@ inline Crushed crushed_ball(const SphereTarget& s, int n, std::uint64_t seed) {
   return c;
 }
 
+
+/// The region lift's inputs as v9 computes them: per tet its model volume
+/// share and mean ratio and its score now (floors vf and sf), and one over
+/// the mapped total volume.
+struct V9Inputs {
+  std::vector<double> share0, eta0, scores;
+  double inv_total = 0;
+};
+
+inline V9Inputs v9_inputs(const TetMesh& model, const TetMesh& m, double vf = 0.01, double sf = 0.1) {
+  V9Inputs s;
+  double w0 = 0, w1 = 0;
+  for (const Tet& k : model.tets) {
+    const Point3 &a = model.points[k[0]], &b = model.points[k[1]], &c = model.points[k[2]], &d = model.points[k[3]];
+    s.share0.push_back(signed_volume_approx(a, b, c, d));
+    w0 += s.share0.back();
+    s.eta0.push_back(mean_ratio_magnitude(a, b, c, d));
+    w1 += signed_volume_approx(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]);
+  }
+  for (double& x : s.share0) x /= w0;
+  s.inv_total = 1 / w1;
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    const Tet& k = m.tets[t];
+    const Point3 &a = m.points[k[0]], &b = m.points[k[1]], &c = m.points[k[2]], &d = m.points[k[3]];
+    s.scores.push_back(v9_tet_score(signed_volume_approx(a, b, c, d), s.inv_total, s.share0[t],
+                                    mean_ratio_magnitude(a, b, c, d), s.eta0[t], vf, sf));
+  }
+  return s;
+}
 
 }  // namespace vsdm::test

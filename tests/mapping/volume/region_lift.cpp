@@ -26,33 +26,6 @@ using vsdm::TetMesh;
 
 namespace {
 
-// v9's inputs for the lift, from the model and the mapped mesh.
-struct Shares {
-  std::vector<double> share0, eta0, scores;
-  double inv_total = 0;
-};
-
-Shares shares(const TetMesh& model, const TetMesh& m) {
-  Shares s;
-  double w0 = 0, w1 = 0;
-  for (const vsdm::Tet& k : model.tets) {
-    const double v = vsdm::signed_volume_approx(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]);
-    s.share0.push_back(v);
-    w0 += v;
-    s.eta0.push_back(vsdm::mean_ratio_magnitude(model.points[k[0]], model.points[k[1]], model.points[k[2]], model.points[k[3]]));
-    w1 += vsdm::signed_volume_approx(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]);
-  }
-  for (double& x : s.share0) x /= w0;
-  s.inv_total = 1 / w1;
-  for (std::size_t t = 0; t < m.tets.size(); ++t) {
-    const vsdm::Tet& k = m.tets[t];
-    const Point3 &a = m.points[k[0]], &b = m.points[k[1]], &c = m.points[k[2]], &d = m.points[k[3]];
-    s.scores.push_back(vsdm::v9_tet_score(vsdm::signed_volume_approx(a, b, c, d), s.inv_total, s.share0[t],
-                                          vsdm::mean_ratio_magnitude(a, b, c, d), s.eta0[t], 0.01, 0.1));
-  }
-  return s;
-}
-
 // The octahedron |x|_1 <= 1 as eight tets around a centre vertex (index 6).
 TetMesh octahedron(const Point3& centre) {
   TetMesh m;
@@ -80,7 +53,7 @@ TEST_CASE("the region lift raises an octahedron's crushed tet to the hand-comput
   REQUIRE(vsdm::exact_census(model).all_positive());
   REQUIRE(vsdm::exact_census(m).all_positive());
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
-  const Shares s = shares(model, m);
+  const vsdm::test::V9Inputs s = vsdm::test::v9_inputs(model, m);
   const double l1_before = std::fabs(m.points[6][0]) + std::fabs(m.points[6][1]) + std::fabs(m.points[6][2]);
   REQUIRE(1 - l1_before < 0.01);  // below the volume-share floor, by the formula
   std::vector<std::uint8_t> movable(7, 0), moved;
@@ -110,7 +83,7 @@ TEST_CASE("the region lift keeps every tet positive, never lowers the smallest s
     vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, seed);
     TetMesh& m = c.mapped.mesh;
     REQUIRE(vsdm::exact_census(m).all_positive());
-    const Shares s = shares(c.model.mesh, m);
+    const vsdm::test::V9Inputs s = vsdm::test::v9_inputs(c.model.mesh, m);
     // Free vertices may move, but not every third of them, nor the boundary.
     std::vector<std::uint8_t> movable(m.points.size(), 0);
     for (std::size_t v = 0; v < m.points.size(); ++v) movable[v] = c.model.surface_of[v] < 0 && v % 3 != 0;
@@ -150,7 +123,7 @@ TEST_CASE("the region lift raises what it can reach: crushed free vertices, thei
     for (std::size_t v = 0; v < m.points.size(); ++v)
       if (c.model.surface_of[v] == 0) m.points[v] = c.model.mesh.points[v];
     if (!vsdm::exact_census(m).all_positive()) continue;  // a boundary crush had made room for an interior one
-    const Shares s = shares(c.model.mesh, m);
+    const vsdm::test::V9Inputs s = vsdm::test::v9_inputs(c.model.mesh, m);
     std::vector<std::uint8_t> movable(m.points.size(), 0);
     for (std::size_t v = 0; v < m.points.size(); ++v) movable[v] = c.model.surface_of[v] < 0;
     const double min_before = vsdm::test::min_tet_score(c.model.mesh, m);
@@ -210,7 +183,7 @@ TEST_CASE("the region lift refuses sizes that do not match the mesh", "[region_l
   const TetMesh model = octahedron({0, 0, 0});
   TetMesh m = octahedron({0.5, 0, 0});
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
-  const Shares s = shares(model, m);
+  const vsdm::test::V9Inputs s = vsdm::test::v9_inputs(model, m);
   std::vector<std::uint8_t> movable(7, 1);
   CHECK_THROWS_AS(vsdm::lift_regions(m, topo, {0.1}, s.eta0, s.inv_total, movable, s.scores, {}), std::invalid_argument);
   CHECK_THROWS_AS(vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, {1, 1}, s.scores, {}), std::invalid_argument);
