@@ -125,6 +125,14 @@ class Lift {
     }
   }
 
+  // No tet of E at or above the floors (1) before the step is below them
+  // after it: the lift raises the worst without trading others down.
+  bool none_falls_below_floors() const {
+    for (std::size_t i = 0; i < e_.size(); ++i)
+      if (cur_[i] >= 1 && !(trial_[i] >= 1)) return false;
+    return true;
+  }
+
   bool all_positive() const {
     for (const std::int32_t t : e_)
       if (tet_orientation(m_, static_cast<std::size_t>(t)) != Sign::Positive) return false;
@@ -147,7 +155,7 @@ class Lift {
       trial_.clear();
       for (const std::int32_t t : e_) trial_.push_back(score(t));
       sorted_capped(trial_, trial_front_);
-      if (leximin_compare(trial_front_, front_) > 0 && all_positive()) {
+      if (leximin_compare(trial_front_, front_) > 0 && none_falls_below_floors() && all_positive()) {
         cur_.swap(trial_);
         front_.swap(trial_front_);
         return true;

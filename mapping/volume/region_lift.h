@@ -22,8 +22,9 @@
 //     step along g (at most a twentieth of the seed's mean edge for the
 //     vertex that moves most), halving up to 12 times until the capped
 //     scores of E, ascending, beat the current ones by leximin (v9's rule:
-//     the smallest never falls) and, by exact predicates, every tet of E is
-//     strictly positive; else stop.
+//     the smallest never falls), no tet of E at or above the floors falls
+//     below them (the polish's rule: none is traded down across them) and,
+//     by exact predicates, every tet of E is strictly positive; else stop.
 //
 // binary64 proposes, the exact layer decides: every kept step leaves every
 // tet strictly positive, so a certified map stays certified. Only free

@@ -96,7 +96,10 @@ TEST_CASE("the region lift keeps every tet positive, never lowers the smallest s
     INFO("seed " << seed << ": " << vsdm::lift_note(r));
     CHECK(vsdm::test::oracle_non_positive(m) == 0);
     const double min_after = vsdm::test::min_tet_score(c.model.mesh, m);
-    CHECK(min_after >= min_before);
+    // Up to the rounding of the mapped total, which the metrics sum again
+    // and the lift holds fixed (a free vertex does not change it).
+    INFO(std::scientific << "smallest score " << min_before << " -> " << min_after);
+    CHECK(min_after >= min_before - 1e-9 * std::fabs(min_before));
     std::size_t changed = 0;
     for (std::size_t v = 0; v < m.points.size(); ++v) {
       const bool same = std::memcmp(&m.points[v], &before.points[v], sizeof(Point3)) == 0;
