@@ -6,6 +6,7 @@
 //   - vertices that may not move keep their bits; `moved` and the report's
 //     count are exactly the vertices whose bits changed; a run that kept no
 //     region changes no bit; connectivity never changes;
+//   - no tet at or above the floors falls below them;
 //   - on an all-positive input (v9's), the smallest score, from
 //     mapping/metrics (volume share ratios, mean ratios with the exact
 //     sign), never falls;
@@ -121,6 +122,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (changed != r.moved) fail("the report's moved count differs from the vertices whose bits changed");
   if (r.kept == 0 && changed > 0) fail("a vertex moved though no region was kept");
   if (r.seeds > opt.max_seeds || r.kept > r.seeds) fail("more regions than max_seeds, or kept than tried");
+  // No tet at or above the floors before is below them after (the lift's
+  // scores, the mapped total summed again: up to its rounding).
+  const vsdm::test::V9Inputs out = vsdm::test::v9_inputs(model, m, opt.volume_share_floor, opt.shape_floor);
+  for (std::size_t t = 0; t < m.tets.size(); ++t)
+    if (in.scores[t] >= 1 && !(out.scores[t] >= 1 - 1e-9)) fail("tet " + std::to_string(t) + " fell below the floors");
   if (bad_before == 0) {
     const double before = min_score(model, input, opt.volume_share_floor, opt.shape_floor);
     const double after = min_score(model, m, opt.volume_share_floor, opt.shape_floor);
