@@ -473,8 +473,6 @@ class Optimizer {
     refresh_totals();
   }
 
-  // The movable vertices that moved and their movable link vertices: where
-  // the polish sweeps look.
   // The region lift (region_lift.h) of the tets below the floors, worst
   // first, over the movable free vertices; the balls it moved measured again.
   RegionLiftReport lift() {
@@ -490,6 +488,8 @@ class Optimizer {
     return r;
   }
 
+  // The movable vertices that moved and their movable link vertices: where
+  // the polish sweeps look.
   std::vector<std::int32_t> moved_region() const {
     std::vector<std::uint8_t> in(m_.points.size(), 0);
     for (std::size_t v = 0; v < m_.points.size(); ++v)
@@ -784,11 +784,11 @@ std::vector<std::string> quality_notes(const QualityOptimizationReport& r) {
               " surface moves (best trials refused: " + n(r.refused_sign) + " by the exact sign, " + n(r.refused_fold) +
               " by the fold test, " + n(r.refused_off_target) + " off target)" +
               (r.pass_extensions ? "; the pass budget grew " + n(r.pass_extensions) + " times" : "") +
-              (r.budget_exhausted ? "; the work budget ran out" : "") + "; " + n(r.polish_sweeps) + " polish sweeps" +
+              (r.budget_exhausted ? "; the work budget ran out" : "") +
+              (r.lift.seeds ? "; " + lift_note(r.lift) : "") + "; " + n(r.polish_sweeps) + " polish sweeps" +
               (r.polish_redone ? " (run again, " + n(r.guarded_sweeps) + " guarded: the first ended below v8's)" : "") +
               ", " + n(r.polish_moves) + " moves" +
-              (r.below_figure_targets ? ", r_angle or r_vol still below v8's" : "") +
-              (r.lift.seeds ? "; " + lift_note(r.lift) : ""),
+              (r.below_figure_targets ? ", r_angle or r_vol still below v8's" : ""),
           "smallest tet score " + short_number(r.before.min_tet_score) + " -> " + short_number(r.after.min_tet_score) +
               ", triangle score " + short_number(r.before.min_triangle_score) + " -> " +
               short_number(r.after.min_triangle_score) +
