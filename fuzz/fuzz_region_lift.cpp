@@ -30,7 +30,6 @@
 #include "fuzz/correction_checks.h"
 #include "kernel/generate/cube_mesh.h"
 #include "kernel/mesh/topology.h"
-#include "mapping/metrics/tet_quality.h"
 #include "mapping/volume/region_lift.h"
 #include "tests/support/crushed_ball.h"
 
@@ -50,15 +49,6 @@ using vsdm::fuzz::rational_non_positive;
 bool rational_positive(const TetMesh& m, const vsdm::Tet& k) {
   return vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) ==
          Sign::Positive;
-}
-
-// The smallest score min(rho / vf, (eta' / eta) / sf), from the metrics.
-double min_score(const TetMesh& model, const TetMesh& m, double vf, double sf) {
-  const std::vector<double> rho = vsdm::volume_share_ratios(model, m);
-  const std::vector<double> q1 = vsdm::mean_ratios(m), q0 = vsdm::mean_ratios(model);
-  double s = INFINITY;
-  for (std::size_t t = 0; t < rho.size(); ++t) s = std::min(s, std::min(rho[t] / vf, q1[t] / q0[t] / sf));
-  return s;
 }
 
 }  // namespace
@@ -128,8 +118,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::size_t t = 0; t < m.tets.size(); ++t)
     if (in.scores[t] >= 1 && !(out.scores[t] >= 1 - 1e-9)) fail("tet " + std::to_string(t) + " fell below the floors");
   if (bad_before == 0) {
-    const double before = min_score(model, input, opt.volume_share_floor, opt.shape_floor);
-    const double after = min_score(model, m, opt.volume_share_floor, opt.shape_floor);
+    const double before = vsdm::test::min_tet_score(model, input, opt.volume_share_floor, opt.shape_floor);
+    const double after = vsdm::test::min_tet_score(model, m, opt.volume_share_floor, opt.shape_floor);
     // The lift ranks by its own binary64 scores with a relative 1e-9 tie.
     if (after < before - 1e-8 * std::fabs(before)) fail("the smallest score fell");
   }

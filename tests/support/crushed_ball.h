@@ -52,12 +52,13 @@ inline void crush(TetMesh& m, const MeshTopology& topo, std::int32_t v, const Po
   m.points[v] = f(Point3{x[0] + lo * (y[0] - x[0]), x[1] + lo * (y[1] - x[1]), x[2] + lo * (y[2] - x[2])});
 }
 
-// score = min(rho / 0.01, (eta' / eta) / 0.1) of every tet, from the metrics.
-inline double min_tet_score(const TetMesh& model, const TetMesh& mapped) {
+// The smallest score min(rho / vf, (eta' / eta) / sf) over the tets, from
+// the metrics (v9's floors by default).
+inline double min_tet_score(const TetMesh& model, const TetMesh& mapped, double vf = 0.01, double sf = 0.1) {
   const std::vector<double> rho = volume_share_ratios(model, mapped);
   const std::vector<double> q1 = mean_ratios(mapped), q0 = mean_ratios(model);
   double s = INFINITY;
-  for (std::size_t t = 0; t < rho.size(); ++t) s = std::min(s, std::min(rho[t] / 0.01, q1[t] / q0[t] / 0.1));
+  for (std::size_t t = 0; t < rho.size(); ++t) s = std::min(s, std::min(rho[t] / vf, q1[t] / q0[t] / sf));
   return s;
 }
 
