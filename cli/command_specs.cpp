@@ -110,6 +110,8 @@ std::vector<CommandSpec> make_specs() {
         {"blunt-tips", nullptr, "where a structure's tets fill less than a tenth of the sphere around a surface "
                                 "vertex (a sharp tip), they leave it, in up to 4 rounds, within the budget "
                                 "(default: off; docs/prepare.md)"},
+        {"keep-stubs", nullptr, "keep the stubs a repair leaves: structure tets held by one face next to tets that "
+                                "left the structure (default: they leave too, within the budget; docs/prepare.md)"},
         {"chords", "both|outer|none", "both: the structures' inner and outer chords and the boundary's (default); "
                                       "outer: not the structures' inner chords; none: no split"},
         kReport,

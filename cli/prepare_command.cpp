@@ -201,6 +201,7 @@ PrepareJob prepare_job(const Options& o) {
   if (po.corners && !(po.corners->fraction > 0 && po.corners->fraction < 1))
     throw UsageError{"--corner-fraction must lie strictly between 0 and 1"};
   if (o.flag("blunt-tips")) po.repair.blunt_share = ValidationOptions{}.sharp_share;
+  po.repair.trim_stubs = !o.flag("keep-stubs");
   job.quiet = o.flag("quiet");
   job.max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));
   job.report = o.value("report");
@@ -232,6 +233,7 @@ PrepareOutcome run_prepare_job(const PrepareJob& job) {
   j.end_array();
   j.key("max_relabel_share").value(po.repair.max_share);
   j.key("blunt_share").value(po.repair.blunt_share);
+  j.key("trim_stubs").value(po.repair.trim_stubs);
   j.key("chords").value(chords);
   j.key("corner_cut").value(po.corners.has_value());
   if (po.corners) j.key("corner_fraction").value(po.corners->fraction);

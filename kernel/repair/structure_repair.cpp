@@ -23,6 +23,7 @@ const char* to_string(RepairCause c) {
     case RepairCause::Cut: return "cut";
     case RepairCause::Fill: return "fill";
     case RepairCause::SharpTip: return "sharp_tip";
+    case RepairCause::Stub: return "stub";
   }
   return "?";
 }
@@ -143,7 +144,9 @@ class Repair {
   void outer_contact();
   void structure_contact();
   void topology(std::size_t k);
+  std::size_t trim_stubs(std::size_t k);
   void blunt_tips(std::size_t k);
+  StructureRepairResult finish();
   std::string assign_labels(std::vector<std::int32_t>& labels) const;
 
   TetMesh& mesh_;
@@ -620,6 +623,59 @@ std::string Repair::assign_labels(std::vector<std::int32_t>& labels) const {
   return {};
 }
 
+// Phase 3's stubs (the header): from every tet that left structure k, its
+// face neighbours in k held by one face only leave too, breadth first.
+// Returns how many left.
+std::size_t Repair::trim_stubs(std::size_t k) {
+  const std::int32_t kk = static_cast<std::int32_t>(k);
+  Ids queue;
+  for (std::size_t t = 0; t < owner_.size(); ++t)
+    if (original_[t] == kk && owner_[t] != kk) queue.push_back(static_cast<std::int32_t>(t));
+  if (queue.empty()) return 0;
+  // How many tets of k hold each vertex.
+  std::vector<std::int32_t> holders(mesh_.points.size(), 0);
+  for (std::size_t t = 0; t < owner_.size(); ++t)
+    if (owner_[t] == kk)
+      for (const std::int32_t v : mesh_.tets[t]) ++holders[v];
+  std::size_t taken = 0, checked = 0;
+  double volume = 0;
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    for (int f = 0; f < 4; ++f) {
+      const std::int32_t u = topo_.neighbor(static_cast<std::size_t>(queue[i]), f);
+      if (u < 0 || owner_[u] != kk) continue;
+      int held = 0, face = -1;
+      for (int g = 0; g < 4; ++g) {
+        const std::int32_t w = topo_.neighbor(static_cast<std::size_t>(u), g);
+        if (w >= 0 && owner_[w] == kk) {
+          ++held;
+          face = g;
+        }
+      }
+      if (held != 1) continue;
+      // The apex: local vertex `face` is opposite the face u hangs by.
+      const std::int32_t apex = mesh_.tets[u][face];
+      owner_[u] = -1;
+      if (holders[apex] > 1) {
+        ++checked;
+        if (!facts(k).valid()) {
+          owner_[u] = kk;
+          continue;
+        }
+      }
+      for (const std::int32_t v : mesh_.tets[u]) --holders[v];
+      cause_[u] = RepairCause::Stub;
+      volume += volume_[u];
+      ++taken;
+      queue.push_back(u);
+    }
+  }
+  if (taken > 0)
+    notes_.push_back("structure " + label_text(structures_[k]) + ": " + std::to_string(taken) +
+                     " tets left hanging by one face where tets left it (stubs, volume " + volume_text(volume) +
+                     ") leave it too" + (checked ? " (" + std::to_string(checked) + " checked against its facts)" : ""));
+  return taken;
+}
+
 // Phase 4: per round, the surface vertices of structure k where its tets
 // fill less than blunt_share of the sphere (the solid angles of its tets
 // there, summed), and every tet of k at them leaves k; a round that leaves
@@ -678,20 +734,59 @@ void Repair::blunt_tips(std::size_t k) {
 }
 
 StructureRepairResult Repair::run() {
-  StructureRepairResult r;
+  std::vector<StructureFacts> before;
   const std::size_t ns = structures_.size();
-  for (std::size_t k = 0; k < ns; ++k) r.before.push_back(facts(k));
-  const bool all_valid = std::all_of(r.before.begin(), r.before.end(), [](const StructureFacts& f) { return f.valid(); });
+  for (std::size_t k = 0; k < ns; ++k) before.push_back(facts(k));
+  const bool all_valid = std::all_of(before.begin(), before.end(), [](const StructureFacts& f) { return f.valid(); });
+  std::size_t stubs = 0;
+  std::vector<std::int32_t> owner_unstubbed;
+  std::vector<RepairCause> cause_unstubbed;
+  std::vector<std::string> notes_unstubbed;
   if (!all_valid) {
     progress("structures touching the boundary or each other");
     outer_contact();
     structure_contact();
     for (std::size_t k = 0; k < ns; ++k) topology(k);
+    if (opt_.trim_stubs) {
+      owner_unstubbed = owner_;
+      cause_unstubbed = cause_;
+      notes_unstubbed = notes_;
+      progress("stubs left where tets left the structures");
+      for (std::size_t k = 0; k < ns; ++k) stubs += trim_stubs(k);
+    }
   }
-  if (opt_.blunt_share > 0) {
+  const auto sharp_tips = [&] {
+    if (opt_.blunt_share <= 0) return;
     progress("sharp tips of the structures");
     for (std::size_t k = 0; k < ns; ++k) blunt_tips(k);
+  };
+  sharp_tips();
+  StructureRepairResult r = finish();
+  if (stubs > 0 && !r.applied()) {
+    // Without the stubs the repair may be within the budget: it is the
+    // repair of phases 1-3 alone, the stubs kept.
+    owner_ = std::move(owner_unstubbed);
+    cause_ = std::move(cause_unstubbed);
+    notes_ = std::move(notes_unstubbed);
+    double needed = 0;
+    for (const LabelVolumeChange& v : r.volumes) needed = std::max(needed, v.share());
+    notes_.push_back("the " + std::to_string(stubs) + " stub tets stay: with them, " + r.refused +
+                     (needed > opt_.max_share && needed <= 1
+                          ? "; a budget of " + volume_text(std::ceil(needed * 100) / 100) +
+                                " (--max-relabel-share) would let them leave"
+                          : std::string()));
+    sharp_tips();
+    r = finish();
   }
+  r.before = std::move(before);
+  return r;
+}
+
+// The labels from the owners, the volumes moved, and the checks that every
+// structure comes out valid within the budget (else nothing changes).
+StructureRepairResult Repair::finish() {
+  StructureRepairResult r;
+  const std::size_t ns = structures_.size();
   std::vector<std::int32_t> labels;
   r.refused = assign_labels(labels);
   r.notes = notes_;

@@ -38,6 +38,17 @@
 //    side, then a ball is grown inside what is left (the local cut and
 //    fill: at a self-contact along an edge, the lighter side at each end).
 //    Of the five results the valid one that moves the least volume is kept.
+//    Then the stubs (trim_stubs): where tets left the structure (phases 1
+//    and 3), a structure tet next to them that the structure holds by one
+//    face only leaves too, and so on from it. A cut through a handle one
+//    tet thick severs it in one place and leaves two spikes hanging; a
+//    spike mapped onto a convex target squeezes the tets around it (on the
+//    corpus's handle and boundary defects, hundreds were left inverted).
+//    A stub leaves only when the structure stays one ball: when its apex
+//    (the vertex off the face it hangs by) is in no other tet of the
+//    structure, it meets the rest in that closed face and its removal keeps
+//    a ball a ball (no check needed); otherwise the facts decide. When the
+//    stubs would put the repair over the budget, they are kept.
 //
 // Each phase is re-checked by the facts of structure_facts.h (the surface's components,
 // Euler characteristic and non-manifold edges and vertices, via
@@ -62,6 +73,7 @@ enum class RepairCause : std::int8_t {
   Cut,               ///< phase 3: taken out of the structure
   Fill,              ///< phase 3: added to the structure
   SharpTip,          ///< phase 4 (blunt_share): at a surface vertex where the structure is sharp
+  Stub,              ///< phase 3 (trim_stubs): left hanging by one face where tets left the structure
 };
 
 const char* to_string(RepairCause c);
@@ -99,6 +111,10 @@ struct StructureRepairOptions {
   /// sat at a putamen's tips (2.1-5.9 % of the sphere). The budget
   /// (max_share) counts these tets too. `vsdm prepare --blunt-tips`: 0.1.
   double blunt_share = 0;
+  /// Phase 3's stubs (above): a structure tet held by one face, next to a
+  /// tet that left the structure, leaves too. `vsdm prepare --keep-stubs`:
+  /// false.
+  bool trim_stubs = true;
   /// Called with a short line as each phase starts (may be empty).
   std::function<void(const std::string&)> progress;
 };

@@ -108,6 +108,42 @@ TEST_CASE("prepare --blunt-tips takes a structure's sharp tip out, and check and
   CHECK(vsdm::read_mesh(d / "out.mesh").labels[spike] == 1);
 }
 
+TEST_CASE("prepare trims the stubs a repair leaves, keeps them with --keep-stubs, and says which", "[cli][prepare]") {
+  // A 3^3 block of an 8^3 cube with a chain of tets from it to the
+  // boundary (the repair test's): phase 1 takes the chain's tets on the
+  // boundary out, the rest of the chain hangs by one face after another.
+  TempDir d;
+  vsdm::TetMesh m = vsdm::test::labelled_cube(
+      8, [](int i, int j, int k) { return i >= 3 && i <= 5 && j >= 3 && j <= 5 && k >= 3 && k <= 5 ? 12 : 1; });
+  const std::vector<std::int32_t> chain = vsdm::test::chain_to_boundary(m, 8, 2, 4, 4, 12, 1);
+  REQUIRE(chain.size() >= 4);
+  for (const std::int32_t t : chain) m.labels[t] = 12;
+  vsdm::write_mesh(d / "in.mesh", m);
+
+  const Run r = run("prepare " + (d / "in.mesh") + " " + (d / "out.mesh") + " --inner 12 --max-relabel-share 1 --report " +
+                    (d / "r.json"));
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK(r.output.find("tets left hanging by one face where tets left it (stubs, volume") != std::string::npos);
+  const std::string json = vsdm::read_file(d / "r.json");
+  for (const std::int32_t t : chain) CHECK(occurrences(json, "\"tet\": " + std::to_string(t) + ",") == 1);  // the chain gone, whole
+  CHECK(occurrences(json, "\"tet\": ") == chain.size());
+  CHECK(json.find("\"trim_stubs\": true") != std::string::npos);
+  CHECK(occurrences(json, "\"cause\": \"stub\"") + occurrences(json, "\"cause\": \"outer_contact\"") == chain.size());
+
+  const Run k = run("prepare " + (d / "in.mesh") + " " + (d / "kept.mesh") +
+                    " --inner 12 --max-relabel-share 1 --keep-stubs --report " + (d / "k.json"));
+  INFO(k.output);
+  REQUIRE(k.status == 0);
+  CHECK(k.output.find("stubs") == std::string::npos);
+  const std::string kj = vsdm::read_file(d / "k.json");
+  const std::size_t left = occurrences(kj, "\"tet\": ");
+  CHECK(left > 0);
+  CHECK(left < chain.size());  // the chain's tets on the boundary only
+  CHECK(kj.find("\"trim_stubs\": false") != std::string::npos);
+  CHECK(kj.find("\"cause\": \"stub\"") == std::string::npos);
+}
+
 TEST_CASE("prepare then map certifies the phantom as Mesh_3 left it", "[cli][prepare]") {
   TempDir d;
   REQUIRE(run("phantom " + (d / "raw.mesh") + " --chords none --quiet").status == 0);

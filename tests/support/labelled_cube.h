@@ -7,7 +7,11 @@
 #include <cmath>
 #include <functional>
 
+#include <algorithm>
+#include <vector>
+
 #include "kernel/generate/cube_mesh.h"
+#include "kernel/mesh/topology.h"
 
 namespace vsdm::test {
 
@@ -46,6 +50,50 @@ inline std::int32_t tet_on_low_x_face(const TetMesh& m, int n, int i, int j, int
     if (on_face == 3) return static_cast<std::int32_t>(t);
   }
   return -1;
+}
+
+/// A chain to the boundary: the shortest face-connected chain of tets
+/// labelled `outside`, from the tet of cell (i, j, k) with three vertices on
+/// the cell's face x = (i + 1) / n (glued onto the cells beyond it) to one
+/// with a vertex on x = 0, touching the tets labelled `structure` only at
+/// the first one's face. Ids from the boundary end to the glued one; empty
+/// if there is none.
+inline std::vector<std::int32_t> chain_to_boundary(const TetMesh& m, int n, int i, int j, int k, std::int32_t structure,
+                                                   std::int32_t outside) {
+  const MeshTopology topo = MeshTopology::build(m);
+  std::vector<std::uint8_t> held(m.points.size(), 0);
+  for (std::size_t t = 0; t < m.tets.size(); ++t)
+    if (m.labels[t] == structure)
+      for (const std::int32_t v : m.tets[t]) held[v] = 1;
+  std::int32_t start = -1;
+  for (std::size_t t = 0; t < m.tets.size() && start < 0; ++t) {
+    if (cell_of(m, t, n) != std::array<int, 3>{i, j, k} || m.labels[t] != outside) continue;
+    int on_face = 0;
+    for (const std::int32_t v : m.tets[t]) on_face += std::abs(m.points[v][0] - static_cast<double>(i + 1) / n) < 1e-12;
+    if (on_face == 3) start = static_cast<std::int32_t>(t);
+  }
+  if (start < 0) return {};
+  const auto on_boundary = [&](std::int32_t t) {
+    return std::any_of(m.tets[t].begin(), m.tets[t].end(), [&](std::int32_t v) { return m.points[v][0] == 0.0; });
+  };
+  std::vector<std::int32_t> parent(m.tets.size(), -2), queue{start};
+  parent[start] = -1;
+  std::int32_t end = on_boundary(start) ? start : -1;
+  for (std::size_t q = 0; q < queue.size() && end < 0; ++q)
+    for (int f = 0; f < 4 && end < 0; ++f) {
+      const std::int32_t u = topo.neighbor(static_cast<std::size_t>(queue[q]), f);
+      if (u < 0 || parent[u] != -2 || m.labels[u] != outside) continue;
+      if (std::any_of(m.tets[u].begin(), m.tets[u].end(), [&](std::int32_t v) {
+            return held[v] && std::count(m.tets[start].begin(), m.tets[start].end(), v) == 0;
+          }))
+        continue;
+      parent[u] = queue[q];
+      queue.push_back(u);
+      if (on_boundary(u)) end = u;
+    }
+  std::vector<std::int32_t> chain;
+  for (std::int32_t t = end; t >= 0; t = parent[t]) chain.push_back(t);
+  return chain;
 }
 
 }  // namespace vsdm::test

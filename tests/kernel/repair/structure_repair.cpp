@@ -93,6 +93,33 @@ void check_labels_follow(const TetMesh& before, const TetMesh& after, const Stru
   CHECK(after.points == before.points);
 }
 
+// The stubs' closure, counted here from the labels alone: no tet of 12
+// that shares a face with a tet that left 12 is held by 12 through one face
+// only (phase 3's stubs would have taken it).
+bool no_stub_left(const TetMesh& m, const StructureRepairResult& r) {
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  for (const auto& x : r.relabelled) {
+    if (x.old_label != 12) continue;
+    for (int f = 0; f < 4; ++f) {
+      const std::int32_t u = topo.neighbor(static_cast<std::size_t>(x.tet), f);
+      if (u < 0 || m.labels[u] != 12) continue;
+      int held = 0;
+      for (int g = 0; g < 4; ++g) {
+        const std::int32_t w = topo.neighbor(static_cast<std::size_t>(u), g);
+        held += w >= 0 && m.labels[w] == 12;
+      }
+      if (held == 1) return false;
+    }
+  }
+  return true;
+}
+
+// How many tets the repair relabelled for a cause other than the stubs.
+std::size_t not_stubs(const StructureRepairResult& r) {
+  return static_cast<std::size_t>(std::count_if(r.relabelled.begin(), r.relabelled.end(),
+                                                [](const vsdm::RelabelledTet& x) { return x.cause != RepairCause::Stub; }));
+}
+
 }  // namespace
 
 TEST_CASE("a valid structure is left alone", "[structure_repair]") {
@@ -257,14 +284,29 @@ TEST_CASE("a structure touching itself along an edge (a C whose ends meet): cut,
   REQUIRE(ends.size() == 12);
   const int minimum = brute_min(m, ends, 6);
   REQUIRE(minimum >= 1);
-  const StructureRepairResult r = repair(m, {{12}});
-  REQUIRE(r.applied());
-  CHECK(r.before[0].tet_components == 1);
-  CHECK(r.before[0].nonmanifold_edges == 1);
-  CHECK(static_cast<int>(r.relabelled.size()) == minimum);
-  for (const auto& x : r.relabelled) CHECK(x.cause == RepairCause::Cut);
-  CHECK(structures_valid(m, {{12}}));
-  check_labels_follow(before, m, r);
+  SECTION("the stubs kept: the fewest") {
+    StructureRepairOptions o;
+    o.max_share = 1.0;
+    o.trim_stubs = false;
+    const StructureRepairResult r = vsdm::repair_structures(m, vsdm::MeshTopology::build(m), {{12}}, o);
+    REQUIRE(r.applied());
+    CHECK(r.before[0].tet_components == 1);
+    CHECK(r.before[0].nonmanifold_edges == 1);
+    CHECK(static_cast<int>(r.relabelled.size()) == minimum);
+    for (const auto& x : r.relabelled) CHECK(x.cause == RepairCause::Cut);
+    CHECK(structures_valid(m, {{12}}));
+    check_labels_follow(before, m, r);
+  }
+  SECTION("by default: the fewest, then the tets of the cut cell left hanging by one face") {
+    const StructureRepairResult r = repair(m, {{12}});
+    REQUIRE(r.applied());
+    CHECK(static_cast<int>(not_stubs(r)) == minimum);
+    for (const auto& x : r.relabelled) CHECK((x.cause == RepairCause::Cut || x.cause == RepairCause::Stub));
+    CHECK(r.relabelled.size() > not_stubs(r));  // a Kuhn cell cut in part leaves stubs
+    CHECK(no_stub_left(m, r));
+    CHECK(structures_valid(m, {{12}}));
+    check_labels_follow(before, m, r);
+  }
 }
 
 TEST_CASE("a structure pinched at a vertex: the fewest tets, as the brute force finds", "[structure_repair]") {
@@ -292,7 +334,8 @@ TEST_CASE("a handle and a cavity: repaired, no more than the obvious fix moves",
     REQUIRE(r.applied());
     CHECK(r.before[0].euler == 0);
     CHECK(!r.relabelled.empty());
-    CHECK(r.relabelled.size() <= 6);  // filling the middle cell would do
+    CHECK(not_stubs(r) <= 6);  // filling the middle cell would do
+    CHECK(no_stub_left(m, r));
     CHECK(structures_valid(m, {{12}}));
     check_labels_follow(before, m, r);
   }
@@ -394,4 +437,82 @@ TEST_CASE("phase 4 (blunt_share): a tet glued onto a box by one face leaves it, 
   const StructureRepairResult refused = vsdm::repair_structures(tight, vsdm::MeshTopology::build(tight), {{12}}, o);
   CHECK_FALSE(refused.applied());
   CHECK(tight.labels == m.labels);
+}
+
+TEST_CASE("phase 3's stubs: a chain of tets from a box to the boundary leaves whole, within the budget",
+          "[structure_repair]") {
+  // A 3 x 3 x 3 box of cells (162 tets) and the shortest face-connected
+  // chain of outside tets from one glued onto its x = 3/8 face to one with
+  // a vertex on x = 0, touching the box only at the first one's face:
+  // phase 1 takes the chain's tets on the boundary out; what is left of
+  // the chain hangs by one face, tet after tet, and leaves too.
+  const int n = 8;
+  TetMesh m = labelled_cube(n, [](int i, int j, int k) {
+    return i >= 3 && i <= 5 && j >= 3 && j <= 5 && k >= 3 && k <= 5 ? 12 : 1;
+  });
+  const TetMesh box = m;
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  const std::vector<std::int32_t> path = vsdm::test::chain_to_boundary(m, n, 2, 4, 4, 12, 1);
+  std::set<std::int32_t> chain, touching;
+  for (const std::int32_t t : path) {
+    chain.insert(t);
+    m.labels[t] = 12;
+    for (const std::int32_t v : m.tets[t])
+      if (m.points[v][0] == 0.0) touching.insert(t);
+  }
+  REQUIRE(chain.size() >= 4);
+  REQUIRE(touching.size() < chain.size());
+  REQUIRE(!structures_valid(m, {{12}}));
+  {
+    TetMesh valid = m;  // the chain is no defect but its touching the boundary
+    for (const std::int32_t t : touching) valid.labels[t] = 1;
+    REQUIRE(structures_valid(valid, {{12}}));
+  }
+  const TetMesh before = m;
+
+  SECTION("trimmed: the box is what is left, exactly") {
+    TetMesh x = m;
+    const StructureRepairResult r = repair(x, {{12}});
+    INFO(r.refused);
+    REQUIRE(r.applied());
+    CHECK(relabelled(r) == chain);
+    std::size_t stubs = 0;
+    for (const auto& t : r.relabelled) {
+      CHECK(t.new_label == 1);
+      CHECK((t.cause == RepairCause::Stub) == (touching.count(t.tet) == 0));
+      stubs += t.cause == RepairCause::Stub;
+    }
+    CHECK(stubs == chain.size() - touching.size());
+    CHECK(x.labels == box.labels);
+    CHECK(no_stub_left(x, r));
+    CHECK(structures_valid(x, {{12}}));
+    check_labels_follow(before, x, r);
+  }
+  SECTION("kept (trim_stubs off): only the tets on the boundary leave, the rest hangs on") {
+    StructureRepairOptions o;
+    o.max_share = 1.0;
+    o.trim_stubs = false;
+    TetMesh x = m;
+    const StructureRepairResult r = vsdm::repair_structures(x, topo, {{12}}, o);
+    REQUIRE(r.applied());
+    CHECK(relabelled(r) == touching);
+    CHECK(structures_valid(x, {{12}}));
+  }
+  SECTION("over the budget with them: the stubs stay, the repair is still made, the note says why") {
+    // Each tet is 1/162 of the box's volume: a budget for the tets on the
+    // boundary and one more tet, not for the whole chain.
+    StructureRepairOptions o;
+    o.max_share = (static_cast<double>(touching.size()) + 0.5) / 162;
+    TetMesh x = m;
+    const StructureRepairResult r = vsdm::repair_structures(x, topo, {{12}}, o);
+    INFO(r.refused);
+    REQUIRE(r.applied());
+    CHECK(relabelled(r) == touching);
+    CHECK(structures_valid(x, {{12}}));
+    bool said = false;
+    for (const std::string& s : r.notes)
+      said = said || (s.find("stub tets stay: with them, the repair would relabel") != std::string::npos &&
+                      s.find("(--max-relabel-share) would let them leave") != std::string::npos);
+    CHECK(said);
+  }
 }
