@@ -16,7 +16,9 @@
 // structures (and of a second outside label) inside it, single tets
 // toggled, a jitter of the vertices (above about 0.25 some tets invert), a
 // scale and offset of the coordinates, a mirrored or mixed vertex order,
-// the budget, the chord sides and whether sharp tips are blunted (phase 4).
+// the budget, the chord sides, whether sharp tips are blunted (phase 4)
+// and whether the stubs are kept. With the stubs trimmed, the other tets
+// relabelled are exactly those of a run with them kept.
 // Missing bytes read as 0.
 
 #include <algorithm>
@@ -61,6 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t chord_byte = b.u8();
   const std::uint8_t chords = chord_byte % 3;
   const bool blunt = (chord_byte / 3) % 2 == 1;
+  const bool keep_stubs = (chord_byte / 6) % 2 == 1;
   TetMesh m = vsdm::make_cube_mesh(o);
   const int n = o.n;
   std::vector<std::int32_t> cell_label(static_cast<std::size_t>(n * n * n), 1);
@@ -96,6 +99,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   po.structures = {{12}, {51}};
   po.repair.max_share = share;
   if (blunt) po.repair.blunt_share = 0.1;
+  po.repair.trim_stubs = !keep_stubs;
   const vsdm::ChordSides sides = chords == 1 ? vsdm::ChordSides::Outer : vsdm::ChordSides::Both;
   if (chords == 0) po.chords.reset();
   else po.chords = sides;
@@ -105,6 +109,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (non_positive) fail("a mesh with a non-positive tet was prepared");
     const std::string v = vsdm::test::prepare_violation(input, m, r, po.structures, sides);
     if (!v.empty()) fail(v);
+    // The stubs come after phases 1-3 and change none of their choices:
+    // without them (and without phase 4, which reads the result) the
+    // repair relabels exactly the tets of other causes.
+    if (!keep_stubs && !blunt && !r.corners_tried) {
+      vsdm::PrepareOptions kept = po;
+      kept.repair.trim_stubs = false;
+      TetMesh again = input;
+      const vsdm::PrepareResult r2 = vsdm::prepare_mesh(again, kept);
+      if (!r2.ok()) fail("prepared with the stubs trimmed, refused with them kept: " + r2.reason);
+      std::vector<std::int32_t> a, c;
+      for (const vsdm::RelabelledTet& x : r.structures.relabelled)
+        if (x.cause != vsdm::RepairCause::Stub) a.push_back(x.tet);
+      for (const vsdm::RelabelledTet& x : r2.structures.relabelled) {
+        if (x.cause == vsdm::RepairCause::Stub) fail("a stub with the stubs kept");
+        c.push_back(x.tet);
+      }
+      if (a != c) fail("the stubs changed the repair of phases 1-3");
+    }
     return 0;
   }
   if (m.points != input.points || m.tets != input.tets || m.labels != input.labels) fail("a refusal changed the mesh");

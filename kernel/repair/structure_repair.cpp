@@ -624,7 +624,8 @@ std::string Repair::assign_labels(std::vector<std::int32_t>& labels) const {
 }
 
 // Phase 3's stubs (the header): from every tet that left structure k, its
-// face neighbours in k held by one face only leave too, breadth first.
+// face neighbours in k held by one face only leave too, breadth first
+// (tets of k from the start only: a tet the fill added stays).
 // Returns how many left.
 std::size_t Repair::trim_stubs(std::size_t k) {
   const std::int32_t kk = static_cast<std::int32_t>(k);
@@ -642,7 +643,7 @@ std::size_t Repair::trim_stubs(std::size_t k) {
   for (std::size_t i = 0; i < queue.size(); ++i) {
     for (int f = 0; f < 4; ++f) {
       const std::int32_t u = topo_.neighbor(static_cast<std::size_t>(queue[i]), f);
-      if (u < 0 || owner_[u] != kk) continue;
+      if (u < 0 || owner_[u] != kk || original_[u] != kk) continue;  // not a tet the fill just added
       int held = 0, face = -1;
       for (int g = 0; g < 4; ++g) {
         const std::int32_t w = topo_.neighbor(static_cast<std::size_t>(u), g);
