@@ -625,7 +625,11 @@ std::string Repair::assign_labels(std::vector<std::int32_t>& labels) const {
 
 // Phase 3's stubs (the header): from every tet that left structure k, its
 // face neighbours in k held by one face only leave too, breadth first
-// (tets of k from the start only: a tet the fill added stays).
+// (tets of k from the start only: a tet the fill added stays). While k is
+// valid the apex is in no other tet of k: a ball and a tet held through one
+// face are a valid ball together only when they meet in that face alone
+// (else an edge of four surface faces or a pinched vertex). The facts are
+// asked otherwise, for a k that phases 1-3 left invalid (then refused).
 // Returns how many left.
 std::size_t Repair::trim_stubs(std::size_t k) {
   const std::int32_t kk = static_cast<std::int32_t>(k);
