@@ -29,6 +29,7 @@ add_library(vsdm_kernel
   repair/ball_growth.cpp
   repair/vertex_cover.cpp
   repair/structure_facts.cpp
+  repair/stubs.cpp
   repair/structure_repair.cpp
   repair/corner_cut.cpp
   repair/prepare.cpp

@@ -41,6 +41,7 @@ add_executable(test_kernel
   kernel/repair/ball_growth.cpp
   kernel/repair/vertex_cover.cpp
   kernel/repair/structure_facts.cpp
+  kernel/repair/stubs.cpp
   kernel/repair/structure_repair.cpp
   kernel/repair/corner_cut.cpp
   kernel/repair/prepare.cpp

@@ -12,6 +12,7 @@
 #include "kernel/mesh/surface_topology.h"
 #include "kernel/mesh/union_find.h"
 #include "kernel/repair/ball_growth.h"
+#include "kernel/repair/stubs.h"
 #include "kernel/repair/vertex_cover.h"
 
 namespace vsdm {
@@ -623,62 +624,21 @@ std::string Repair::assign_labels(std::vector<std::int32_t>& labels) const {
   return {};
 }
 
-// Phase 3's stubs (the header): from every tet that left structure k, its
-// face neighbours in k held by one face only leave too, breadth first
-// (tets of k from the start only: a tet the fill added stays). While k is
-// valid the apex is in no other tet of k: a ball and a tet held through one
-// face are a valid ball together only when they meet in that face alone
-// (else an edge of four surface faces or a pinched vertex). The facts are
-// asked otherwise, for a k that phases 1-3 left invalid (then refused).
-// Returns how many left.
+// Phase 3's stubs (stubs.h) of structure k: how many left.
 std::size_t Repair::trim_stubs(std::size_t k) {
-  const std::int32_t kk = static_cast<std::int32_t>(k);
-  Ids queue;
-  for (std::size_t t = 0; t < owner_.size(); ++t)
-    if (original_[t] == kk && owner_[t] != kk) queue.push_back(static_cast<std::int32_t>(t));
-  if (queue.empty()) return 0;
-  // How many tets of k hold each vertex.
-  std::vector<std::int32_t> holders(mesh_.points.size(), 0);
-  for (std::size_t t = 0; t < owner_.size(); ++t)
-    if (owner_[t] == kk)
-      for (const std::int32_t v : mesh_.tets[t]) ++holders[v];
-  std::size_t taken = 0, checked = 0;
+  const StubTrim st = vsdm::trim_stubs(mesh_, topo_, static_cast<std::int32_t>(k), original_, owner_,
+                                       [&] { return facts(k).valid(); });
   double volume = 0;
-  for (std::size_t i = 0; i < queue.size(); ++i) {
-    for (int f = 0; f < 4; ++f) {
-      const std::int32_t u = topo_.neighbor(static_cast<std::size_t>(queue[i]), f);
-      if (u < 0 || owner_[u] != kk || original_[u] != kk) continue;  // not a tet the fill just added
-      int held = 0, face = -1;
-      for (int g = 0; g < 4; ++g) {
-        const std::int32_t w = topo_.neighbor(static_cast<std::size_t>(u), g);
-        if (w >= 0 && owner_[w] == kk) {
-          ++held;
-          face = g;
-        }
-      }
-      if (held != 1) continue;
-      // The apex: local vertex `face` is opposite the face u hangs by.
-      const std::int32_t apex = mesh_.tets[u][face];
-      owner_[u] = -1;
-      if (holders[apex] > 1) {
-        ++checked;
-        if (!facts(k).valid()) {
-          owner_[u] = kk;
-          continue;
-        }
-      }
-      for (const std::int32_t v : mesh_.tets[u]) --holders[v];
-      cause_[u] = RepairCause::Stub;
-      volume += volume_[u];
-      ++taken;
-      queue.push_back(u);
-    }
+  for (const std::int32_t t : st.tets) {
+    cause_[t] = RepairCause::Stub;
+    volume += volume_[t];
   }
-  if (taken > 0)
-    notes_.push_back("structure " + label_text(structures_[k]) + ": " + std::to_string(taken) +
+  if (!st.tets.empty())
+    notes_.push_back("structure " + label_text(structures_[k]) + ": " + std::to_string(st.tets.size()) +
                      " tets left hanging by one face where tets left it (stubs, volume " + volume_text(volume) +
-                     ") leave it too" + (checked ? " (" + std::to_string(checked) + " checked against its facts)" : ""));
-  return taken;
+                     ") leave it too" +
+                     (st.checked ? " (" + std::to_string(st.checked) + " checked against its facts)" : ""));
+  return st.tets.size();
 }
 
 // Phase 4: per round, the surface vertices of structure k where its tets

@@ -38,17 +38,11 @@
 //    side, then a ball is grown inside what is left (the local cut and
 //    fill: at a self-contact along an edge, the lighter side at each end).
 //    Of the five results the valid one that moves the least volume is kept.
-//    Then the stubs (trim_stubs): where tets left the structure (phases 1
-//    and 3), a structure tet next to them that the structure holds by one
-//    face only leaves too, and so on from it. A cut through a handle one
-//    tet thick severs it in one place and leaves two spikes hanging; a
-//    spike mapped onto a convex target squeezes the tets around it (on the
-//    corpus's handle and boundary defects, hundreds were left inverted).
-//    A stub leaves only when the structure stays one ball: when its apex
-//    (the vertex off the face it hangs by) is in no other tet of the
-//    structure, it meets the rest in that closed face and its removal keeps
-//    a ball a ball (no check needed); otherwise the facts decide. When the
-//    stubs would put the repair over the budget, they are kept.
+//    Then the stubs (trim_stubs, stubs.h): where tets left the structure
+//    (phases 1 and 3), a structure tet next to them that the structure
+//    holds by one face only leaves too, and so on from it: a cut through a
+//    handle one tet thick leaves no spikes hanging. When the stubs would put
+//    the repair over the budget, they are kept.
 //
 // Each phase is re-checked by the facts of structure_facts.h (the surface's components,
 // Euler characteristic and non-manifold edges and vertices, via
