@@ -703,10 +703,10 @@ StructureRepairResult Repair::run() {
   const std::size_t ns = structures_.size();
   for (std::size_t k = 0; k < ns; ++k) before.push_back(facts(k));
   const bool all_valid = std::all_of(before.begin(), before.end(), [](const StructureFacts& f) { return f.valid(); });
-  std::size_t stubs = 0;
+  // Phases 1-3's owners and notes, for the repair without the stubs (a
+  // cause only counts where the owner changed, so the causes need no copy).
+  std::size_t stubs = 0, notes_unstubbed = 0;
   std::vector<std::int32_t> owner_unstubbed;
-  std::vector<RepairCause> cause_unstubbed;
-  std::vector<std::string> notes_unstubbed;
   if (!all_valid) {
     progress("structures touching the boundary or each other");
     outer_contact();
@@ -714,8 +714,7 @@ StructureRepairResult Repair::run() {
     for (std::size_t k = 0; k < ns; ++k) topology(k);
     if (opt_.trim_stubs) {
       owner_unstubbed = owner_;
-      cause_unstubbed = cause_;
-      notes_unstubbed = notes_;
+      notes_unstubbed = notes_.size();
       progress("stubs left where tets left the structures");
       for (std::size_t k = 0; k < ns; ++k) stubs += trim_stubs(k);
     }
@@ -731,8 +730,7 @@ StructureRepairResult Repair::run() {
     // Without the stubs the repair may be within the budget: it is the
     // repair of phases 1-3 alone, the stubs kept.
     owner_ = std::move(owner_unstubbed);
-    cause_ = std::move(cause_unstubbed);
-    notes_ = std::move(notes_unstubbed);
+    notes_.resize(notes_unstubbed);
     double needed = 0;
     for (const LabelVolumeChange& v : r.volumes) needed = std::max(needed, v.share());
     notes_.push_back("the " + std::to_string(stubs) + " stub tets stay: with them, " + r.refused +

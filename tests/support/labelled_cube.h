@@ -4,10 +4,9 @@
 // spans [i, i+1] x [j, j+1] x [k, k+1] / n; each of its 6 tets holds the
 // cell's main diagonal, so every tet of it holds the corner (i, j, k).
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
-
-#include <algorithm>
 #include <vector>
 
 #include "kernel/generate/cube_mesh.h"
@@ -52,6 +51,11 @@ inline std::int32_t tet_on_low_x_face(const TetMesh& m, int n, int i, int j, int
   return -1;
 }
 
+/// Whether tet t has a vertex on the cube's face x = 0.
+inline bool touches_x0(const TetMesh& m, std::int32_t t) {
+  return std::any_of(m.tets[t].begin(), m.tets[t].end(), [&](std::int32_t v) { return m.points[v][0] == 0.0; });
+}
+
 /// A chain to the boundary: the shortest face-connected chain of tets
 /// labelled `outside`, from the tet of cell (i, j, k) with three vertices on
 /// the cell's face x = (i + 1) / n (glued onto the cells beyond it) to one
@@ -73,12 +77,9 @@ inline std::vector<std::int32_t> chain_to_boundary(const TetMesh& m, int n, int 
     if (on_face == 3) start = static_cast<std::int32_t>(t);
   }
   if (start < 0) return {};
-  const auto on_boundary = [&](std::int32_t t) {
-    return std::any_of(m.tets[t].begin(), m.tets[t].end(), [&](std::int32_t v) { return m.points[v][0] == 0.0; });
-  };
   std::vector<std::int32_t> parent(m.tets.size(), -2), queue{start};
   parent[start] = -1;
-  std::int32_t end = on_boundary(start) ? start : -1;
+  std::int32_t end = touches_x0(m, start) ? start : -1;
   for (std::size_t q = 0; q < queue.size() && end < 0; ++q)
     for (int f = 0; f < 4 && end < 0; ++f) {
       const std::int32_t u = topo.neighbor(static_cast<std::size_t>(queue[q]), f);
@@ -89,7 +90,7 @@ inline std::vector<std::int32_t> chain_to_boundary(const TetMesh& m, int n, int 
         continue;
       parent[u] = queue[q];
       queue.push_back(u);
-      if (on_boundary(u)) end = u;
+      if (touches_x0(m, u)) end = u;
     }
   std::vector<std::int32_t> chain;
   for (std::int32_t t = end; t >= 0; t = parent[t]) chain.push_back(t);

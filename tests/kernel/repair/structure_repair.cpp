@@ -457,8 +457,7 @@ TEST_CASE("phase 3's stubs: a chain of tets from a box to the boundary leaves wh
   for (const std::int32_t t : path) {
     chain.insert(t);
     m.labels[t] = 12;
-    for (const std::int32_t v : m.tets[t])
-      if (m.points[v][0] == 0.0) touching.insert(t);
+    if (vsdm::test::touches_x0(m, t)) touching.insert(t);
   }
   REQUIRE(chain.size() >= 4);
   REQUIRE(touching.size() < chain.size());

@@ -39,10 +39,6 @@ BoxAndChain box_and_chain() {
   return b;
 }
 
-bool on_boundary(const TetMesh& m, std::int32_t t) {
-  return std::any_of(m.tets[t].begin(), m.tets[t].end(), [&](std::int32_t v) { return m.points[v][0] == 0.0; });
-}
-
 }  // namespace
 
 TEST_CASE("trim_stubs: the chain's tets left once its end on the boundary went, the box alone stays", "[stubs]") {
@@ -53,7 +49,7 @@ TEST_CASE("trim_stubs: the chain's tets left once its end on the boundary went, 
   std::vector<std::int32_t> owner = original;
   std::set<std::int32_t> rest;  // the chain without its tets on the boundary
   for (const std::int32_t t : b.chain)
-    if (on_boundary(b.mesh, t)) owner[t] = -1;
+    if (vsdm::test::touches_x0(b.mesh, t)) owner[t] = -1;
     else rest.insert(t);
   REQUIRE(!rest.empty());
   {
@@ -83,7 +79,7 @@ TEST_CASE("trim_stubs: the chain's tets left once its end on the boundary went, 
     std::vector<std::int32_t> orig2 = original, own2 = original;
     orig2[order[mid]] = -1;
     for (const std::int32_t t : b.chain)
-      if (on_boundary(b.mesh, t)) own2[t] = -1;
+      if (vsdm::test::touches_x0(b.mesh, t)) own2[t] = -1;
     const vsdm::StubTrim r2 =
         vsdm::trim_stubs(b.mesh, vsdm::MeshTopology::build(b.mesh), 0, orig2, own2, [] { return true; });
     CHECK(std::set<std::int32_t>(r2.tets.begin(), r2.tets.end()) ==
