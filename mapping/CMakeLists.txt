@@ -28,6 +28,7 @@ add_library(vsdm_mapping
   volume/quality_optimization.cpp       # v9: max-min quality (issue 13)
   volume/ball_distortion.cpp            # v9: Table 1's smooth count over a ball
   volume/region_lift.cpp                # v9: free vertices around a stalled tet raised together
+  volume/side_check.cpp                 # v6: free vertices put back on their side of each IMS and the OMS
   # metrics/: Table 1 and the mSDM figures
   metrics/volume_distortion.cpp         # r_angle, r_vol
   metrics/surface_distance.cpp          # e_d, Eq. (11)

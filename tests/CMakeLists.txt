@@ -99,6 +99,7 @@ add_executable(test_mapping
   mapping/volume/preserving_map.cpp
   mapping/volume/quality_optimization.cpp
   mapping/volume/region_lift.cpp
+  mapping/volume/side_check.cpp
   mapping/volume/ball_distortion.cpp
   mapping/metrics/volume_distortion.cpp
   mapping/metrics/face_angles.cpp
