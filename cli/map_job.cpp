@@ -47,6 +47,7 @@ MapSettings map_settings(const Options& o) {
       static_cast<std::size_t>(o.int_value("sweeps", static_cast<std::int64_t>(opt.preserving_sweeps), 0, 100000));
   opt.inner_margin = o.double_value("inner-margin", opt.inner_margin, 0.0, 0.5);
   opt.inner_shell_fit = !o.flag("no-shell-fit");
+  opt.side_check = !o.flag("no-side-check");
   opt.inner_attempts = static_cast<std::size_t>(
       o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
   opt.quality_passes = static_cast<std::size_t>(

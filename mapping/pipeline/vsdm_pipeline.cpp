@@ -17,6 +17,7 @@
 #include "mapping/volume/preserving_map.h"
 #include "mapping/volume/quality_optimization.h"
 #include "mapping/volume/relaxation.h"
+#include "mapping/volume/side_check.h"
 #include "mapping/target/sphere_target.h"
 #include "mapping/pipeline/surface_constraints.h"
 #include "mapping/volume/surface_correction.h"
@@ -88,6 +89,7 @@ class Pipeline {
                          unsigned threads) const;
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
+  std::string side_check();
   void correct(const std::string& name, bool with_inner);
   std::string sharp_near(const std::vector<std::int32_t>& tets) const;
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
@@ -286,7 +288,34 @@ void Pipeline::relax(const std::string& name, const std::vector<std::uint8_t>& f
   st.notes.push_back("fixed point of the centroid sweeps by a sparse solve (conjugate gradient, Eigen's incomplete "
                      "Cholesky, the three coordinates concurrently): " + std::to_string(rr.iterations) + " iterations, relative residual " +
                      fmt(rr.residual) + ", fixed-point error " + fmt(rr.fixed_point_error));
+  if (name == "v6" && opt_.side_check) st.notes.push_back(side_check());
   stage_done(st, t0);
+}
+
+// v6's side check (mapping/volume/side_check.h): every IMS about its
+// ellipsoid's centre, then the OMS about the outer target's.
+std::string Pipeline::side_check() {
+  progress("v6", 0.9, "side check");
+  std::vector<SideSurface> surfaces;
+  for (std::size_t k = 0; k < inner_.size(); ++k) {
+    SideSurface s;
+    s.name = "IMS " + label_text(spec_.inner[k].labels);
+    s.centre = inner_[k].centre();
+    s.triangles = ims_tris_[k];
+    s.inner_tet.assign(model_.tets.size(), 0);
+    const auto& labels = spec_.inner[k].labels;
+    for (std::size_t t = 0; t < model_.tets.size(); ++t)
+      s.inner_tet[t] = std::find(labels.begin(), labels.end(), model_.labels[t]) != labels.end() ? 1 : 0;
+    surfaces.push_back(std::move(s));
+  }
+  if (const std::optional<Point3> c = outer_->star_centre()) {
+    SideSurface s;
+    s.name = "OMS";
+    s.centre = *c;
+    s.triangles = oms_tris_;
+    surfaces.push_back(std::move(s));
+  }
+  return side_check_note(put_on_their_side(r_.mapped, topo_, constrained_, surfaces));
 }
 
 void Pipeline::correct(const std::string& name, bool with_inner) {

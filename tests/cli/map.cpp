@@ -262,3 +262,35 @@ TEST_CASE("vsdm map --no-shell-fit keeps the inner target where PCA places it", 
   };
   CHECK(poses(rf) != poses(rp));
 }
+
+TEST_CASE("vsdm map --no-side-check runs v6 as the paper's alone", "[cli][map]") {
+  TempDir d;
+  vsdm::CubeMeshOptions c;
+  c.n = 12;
+  c.jitter = 0.1;
+  vsdm::TetMesh m = vsdm::make_cube_mesh(c);
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    vsdm::Point3 g{0, 0, 0};
+    for (const auto v : m.tets[t])
+      for (int k = 0; k < 3; ++k) g[k] += m.points[v][k] / 4;
+    if (std::min({g[0], g[1], g[2]}) > 1.0 / 12 && std::max({g[0], g[1], g[2]}) < 11.0 / 12) m.labels[t] = 2;
+  }
+  vsdm::write_mesh(d / "c.mesh", m);
+  write(d / "t.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+                      " \"inner\": [{\"label\": 2, \"shape\": \"auto\"}]}\n");
+  const std::string common = "map " + (d / "c.mesh") + " --target " + (d / "t.json") + " --quality-passes 0";
+  const Run on = run(common + " -o " + (d / "on.mesh") + " --report " + (d / "on.json"));
+  const Run off = run(common + " -o " + (d / "off.mesh") + " --report " + (d / "off.json") + " --no-side-check");
+  INFO(on.output);
+  INFO(off.output);
+  const std::string ron = vsdm::read_file(d / "on.json"), roff = vsdm::read_file(d / "off.json");
+  CHECK(ron.find("\"side_check\": true") != std::string::npos);
+  CHECK(roff.find("\"side_check\": false") != std::string::npos);
+  // v6's note names each surface checked, the IMS about its ellipsoid and
+  // the OMS about the sphere; without the check there is no such note.
+  const std::regex note("side check \\(free vertices on the wrong side of a constrained surface, moved along the ray "
+                        "from its centre to just across it\\): IMS 2: [0-9]+ moved out, [0-9]+ moved in \\([0-9]+ rays\\); "
+                        "OMS: [0-9]+ moved out, [0-9]+ moved in \\([0-9]+ rays\\)");
+  CHECK(std::regex_search(ron, note));
+  CHECK(roff.find("side check") == std::string::npos);
+}
