@@ -196,6 +196,22 @@ TEST_CASE("side check: random star-shaped surfaces, checked by the winding numbe
   }
 }
 
+TEST_CASE("side check: a face whose plane holds the centre is crossed by no ray", "[side_check]") {
+  // The octahedron with its vertex +x on the centre (found by
+  // fuzz_side_check: the ray crossed such a face at s ~ 0 and the vertex
+  // was sent to the centre). The ray through (0.1, 0.1, 0.1) meets only the
+  // face (+x, +y, +z), now through the centre: undecided, not moved.
+  TetMesh m = with_vertices({{0.1, 0.1, 0.1}}, {0});
+  m.points[0] = {0, 0, 0};
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  const Point3 p = m.points[6];
+  const vsdm::SideCheckReport r =
+      vsdm::put_on_their_side(m, topo, surface_fixed(6, m.points.size()), {surface_of(m, octahedron_faces())});
+  CHECK(r.surfaces[0].undecided == 1);
+  CHECK(r.moved() == 0);
+  CHECK(m.points[6] == p);
+}
+
 TEST_CASE("side check: the outer boundary (every tet inner) and bad sizes", "[side_check]") {
   TetMesh m = with_vertices({{3, 0, 0}, {0.2, 0.2, 0.2}}, {0, 0});
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
