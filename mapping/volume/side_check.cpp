@@ -155,14 +155,15 @@ class RayIndex {
   }
   // Moller-Trumbore with the edges of the triangle included (a ray through
   // an edge crosses both triangles at the same s). A triangle whose plane
-  // holds the centre (to rounding) is crossed by no ray: it is no face of a
+  // passes within 1e-12 of its reach from the centre is crossed by no ray: it is no face of a
   // star about the centre, and a crossing at the centre would send a vertex
   // there.
   bool hit(const Triangle& t, const Vec& d, double& s) const {
     const Point3& a = x_[t[0]];
     const Vec e1 = sub(x_[t[1]], a), e2 = sub(x_[t[2]], a);
-    const Vec n = cross(e1, e2), ac = sub(a, s_.centre);
-    if (!(std::abs(dot(n, ac)) > 1e-12 * norm(n) * norm(ac))) return false;
+    const Vec n = cross(e1, e2);
+    const double reach = std::max({norm(sub(a, s_.centre)), norm(sub(x_[t[1]], s_.centre)), norm(sub(x_[t[2]], s_.centre))});
+    if (!(std::abs(dot(n, sub(a, s_.centre))) > 1e-12 * norm(n) * reach)) return false;
     const Vec h = cross(d, e2);
     const double det = dot(e1, h);
     if (!(std::abs(det) > 0)) return false;

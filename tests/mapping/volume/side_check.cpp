@@ -197,12 +197,12 @@ TEST_CASE("side check: random star-shaped surfaces, checked by the winding numbe
 }
 
 TEST_CASE("side check: a face whose plane holds the centre is crossed by no ray", "[side_check]") {
-  // The octahedron with its vertex +x on the centre (found by
+  // The octahedron with its vertex +x on the centre, to rounding (found by
   // fuzz_side_check: the ray crossed such a face at s ~ 0 and the vertex
   // was sent to the centre). The ray through (0.1, 0.1, 0.1) meets only the
   // face (+x, +y, +z), now through the centre: undecided, not moved.
-  TetMesh m = with_vertices({{0.1, 0.1, 0.1}}, {0});
-  m.points[0] = {0, 0, 0};
+  TetMesh m = with_vertices({{0.1, 0.1, 0.1}}, {1});  // inner side, inside
+  m.points[0] = {1e-15, 0, 0};  // within rounding of the centre: crossed at s ~ 1e-15
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
   const Point3 p = m.points[6];
   const vsdm::SideCheckReport r =
