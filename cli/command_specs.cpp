@@ -159,8 +159,8 @@ std::vector<CommandSpec> make_specs() {
         {"inner-margin", "M", "relative clearance between automatic inner targets (default 0.05)"},
         {"no-shell-fit", nullptr, "keep each automatic inner target where PCA places it (v5), not fitted to the room "
                                   "of the model's shell"},
-        {"no-side-check", nullptr, "v6 as the paper's alone: free vertices the harmonic solve leaves on the wrong "
-                                   "side of an IMS or the OMS are not moved back across it"},
+        {"no-side-check", nullptr, "when v7 leaves non-positive tets, do not run it again from v6 with the free "
+                                   "vertices on the wrong side of an IMS or the OMS moved across it"},
         {"inner-attempts", "N", "v5-v7 attempts with other mSDM seeds when v7 leaves non-positive tets (default 3)"},
         {"quality-passes", "N", "passes of v9, the max-min quality optimisation after v8, then 20 more at a time while the elements below the floors get fewer, up to 5 N; 0: no v9 (default 40)"},
         {"quality-goal", "G", "v9 works on the tets and surface triangles whose score (figure over floor) is below G "

@@ -89,7 +89,7 @@ class Pipeline {
                          unsigned threads) const;
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
-  std::string side_check();
+  void side_check();
   void correct(const std::string& name, bool with_inner);
   std::string sharp_near(const std::vector<std::int32_t>& tets) const;
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
@@ -288,14 +288,18 @@ void Pipeline::relax(const std::string& name, const std::vector<std::uint8_t>& f
   st.notes.push_back("fixed point of the centroid sweeps by a sparse solve (conjugate gradient, Eigen's incomplete "
                      "Cholesky, the three coordinates concurrently): " + std::to_string(rr.iterations) + " iterations, relative residual " +
                      fmt(rr.residual) + ", fixed-point error " + fmt(rr.fixed_point_error));
-  if (name == "v6" && opt_.side_check) st.notes.push_back(side_check());
   stage_done(st, t0);
 }
 
-// v6's side check (mapping/volume/side_check.h): every IMS about its
-// ellipsoid's centre, then the OMS about the outer target's.
-std::string Pipeline::side_check() {
-  progress("v6", 0.9, "side check");
+// v6's side check (mapping/volume/side_check.h), a stage of its own named v6:
+// every IMS about its ellipsoid's centre, then the OMS about the outer
+// target's.
+void Pipeline::side_check() {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = "v6";
+  st.title = "side check: free vertices on the wrong side of an IMS or the OMS moved across it";
+  progress("v6", 0, "side check");
   std::vector<SideSurface> surfaces;
   for (std::size_t k = 0; k < inner_.size(); ++k) {
     SideSurface s;
@@ -315,7 +319,10 @@ std::string Pipeline::side_check() {
     s.triangles = oms_tris_;
     surfaces.push_back(std::move(s));
   }
-  return side_check_note(put_on_their_side(r_.mapped, topo_, constrained_, surfaces));
+  const SideCheckReport sr = put_on_their_side(r_.mapped, topo_, constrained_, surfaces);
+  st.moves = sr.moved();
+  st.notes.push_back(side_check_note(sr));
+  stage_done(st, t0);
 }
 
 void Pipeline::correct(const std::string& name, bool with_inner) {
@@ -587,9 +594,34 @@ void Pipeline::inner_steps() {
     if (a > 0) r_.mapped.points = after_v4;
     v5(a);
     relax("v6", constrained_);
+    const std::vector<Point3> after_v6 = r_.mapped.points;
     correct("v7", true);
-    const Census& c = r_.stages.back().census;
-    const std::size_t bad = c.zero + c.negative;
+    std::size_t bad = r_.stages.back().census.zero + r_.stages.back().census.negative;
+    // When v7 leaves tets: v7 again from v6's output with the side check
+    // (mapping/volume/side_check.h), and the run that leaves fewer is kept.
+    // Only then: v7's outcome from a better start is not always better (on
+    // a hand-made chain defect of our brain, certified from the paper's v6,
+    // 1-22 tets stayed with the check), while on a TetGen brain v6 had left
+    // 1008 free vertices of the background inside putamen 51 and v7 189
+    // tets around them (59 with the check).
+    if (bad > 0 && opt_.side_check) {
+      const std::vector<Point3> without = r_.mapped.points;
+      r_.mapped.points = after_v6;
+      side_check();
+      correct("v7", true);
+      const std::size_t with = r_.stages.back().census.zero + r_.stages.back().census.negative;
+      if (with < bad) {
+        bad = with;
+      } else {
+        const auto t0 = Clock::now();
+        r_.mapped.points = without;
+        VsdmStage st;
+        st.name = "v7";
+        st.title = "kept: v7 from v6 without the side check (" + std::to_string(bad) + " non-positive tets, " +
+                   std::to_string(with) + " with it)";
+        stage_done(st, t0);
+      }
+    }
     if (bad < best) {
       best = bad;
       best_attempt = a;

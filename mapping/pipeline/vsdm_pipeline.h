@@ -99,8 +99,9 @@ struct VsdmOptions {
   /// and resized so that the shell between it and the outer target has room
   /// in proportion to the model's (fit_inner_targets_to_shell, issue 13).
   bool inner_shell_fit = true;
-  /// v6: after the harmonic solve, free vertices on the wrong side of an IMS
-  /// or of the OMS are moved across it (mapping/volume/side_check.h).
+  /// When v7 leaves non-positive tets: v7 again from v6's output with the
+  /// free vertices on the wrong side of an IMS or of the OMS moved across it
+  /// (mapping/volume/side_check.h), keeping the run that leaves fewer.
   bool side_check = true;
   std::size_t preserving_sweeps = 12;  ///< v4 and v8 (most of the gain comes in the first ten)
   PreservingSearch preserving_search = PreservingSearch::Pattern;  ///< v4 and v8 (the paper's; Gradient lowers r_angle on the phantom)

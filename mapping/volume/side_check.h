@@ -29,7 +29,9 @@
 // inside.
 //
 // binary64 proposes: the positions are a better start for v7, not a claim;
-// the exact census after the stage counts what is left. Deterministic (one
+// the exact census after the stage counts what is left. Not always better:
+// vsdm map runs it only when v7 from the paper's v6 leaves tets, and keeps
+// the v7 run that leaves fewer (mapping/pipeline/vsdm_pipeline.cpp). Deterministic (one
 // pass in vertex order, surfaces in the order given; a vertex moved across
 // one surface is tested against the next where it now is). Work: one ray
 // test per vertex and surface that the distance bounds do not decide, each

@@ -263,7 +263,7 @@ TEST_CASE("vsdm map --no-shell-fit keeps the inner target where PCA places it", 
   CHECK(poses(rf) != poses(rp));
 }
 
-TEST_CASE("vsdm map --no-side-check runs v6 as the paper's alone", "[cli][map]") {
+TEST_CASE("vsdm map --no-side-check is in the report's options and turns the side check off", "[cli][map]") {
   TempDir d;
   vsdm::CubeMeshOptions c;
   c.n = 12;
@@ -286,11 +286,7 @@ TEST_CASE("vsdm map --no-side-check runs v6 as the paper's alone", "[cli][map]")
   const std::string ron = vsdm::read_file(d / "on.json"), roff = vsdm::read_file(d / "off.json");
   CHECK(ron.find("\"side_check\": true") != std::string::npos);
   CHECK(roff.find("\"side_check\": false") != std::string::npos);
-  // v6's note names each surface checked, the IMS about its ellipsoid and
-  // the OMS about the sphere; without the check there is no such note.
-  const std::regex note("side check \\(free vertices on the wrong side of a constrained surface, moved along the ray "
-                        "from its centre to just across it\\): IMS 2: [0-9]+ moved out, [0-9]+ moved in \\([0-9]+ rays\\); "
-                        "OMS: [0-9]+ moved out, [0-9]+ moved in \\([0-9]+ rays\\)");
-  CHECK(std::regex_search(ron, note));
+  // The side check runs only where v7 leaves tets (tests/mapping/pipeline
+  // checks that); with the flag it never does.
   CHECK(roff.find("side check") == std::string::npos);
 }

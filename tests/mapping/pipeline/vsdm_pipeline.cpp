@@ -292,34 +292,63 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   const VolumeTargetSpec spec = unit_ball({{12}});
   VsdmOptions o = quick_options();
   o.inner_attempts = 3;
-  std::vector<std::string> names;
-  std::vector<std::size_t> bad;
+  std::vector<std::string> names, titles;
+  std::vector<std::size_t> bad, moves;
   std::vector<std::vector<Point3>> points;
   o.on_stage = [&](const VsdmStage& st, const TetMesh& m) {
     names.push_back(st.name);
+    titles.push_back(st.title);
     bad.push_back(st.census.zero + st.census.negative);
+    moves.push_back(st.moves);
     points.push_back(m.points);
     // The census of the stage is the census of what it left.
     const vsdm::Census c = vsdm::exact_census(m);
     CHECK(c.zero + c.negative == bad.back());
   };
   const VsdmResult r = run_vsdm(model, spec, o);
-  std::vector<std::size_t> v5, v7;
-  for (std::size_t i = 0; i < names.size(); ++i) {
+  std::vector<std::size_t> v5;
+  for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == "v5") v5.push_back(i);
-    if (names[i] == "v7") v7.push_back(i);
-  }
-  REQUIRE(!v7.empty());
-  REQUIRE(bad[v7[0]] > 0);  // the first attempt fails here, or this test tests nothing
+  REQUIRE(!v5.empty());
+  REQUIRE(names.size() > v5[0] + 2);
+  REQUIRE(bad[v5[0] + 2] > 0);  // the first attempt's v7 fails here, or this test tests nothing
   // Three attempts unless one certified; each starts from the state after v4.
+  // Within one: v6, v7; when v7 leaves tets, the side check (a v6 of its
+  // own, from the first v6's positions) and v7 again, and when that leaves
+  // no fewer, a v7 entry restoring the first v7.
   const std::size_t i4 = static_cast<std::size_t>(std::find(names.begin(), names.end(), "v4") - names.begin());
   std::size_t best = SIZE_MAX;
+  std::vector<std::size_t> ends;  // each attempt's last stage
   for (std::size_t a = 0; a < v5.size(); ++a) {
-    best = std::min(best, bad[v7[a]]);
-    CHECK(names[v5[a] + 1] == "v6");
-    CHECK(names[v5[a] + 2] == "v7");
+    const std::size_t i = v5[a];
+    REQUIRE(names.size() > i + 2);
+    CHECK(names[i + 1] == "v6");
+    CHECK(names[i + 2] == "v7");
+    std::size_t end = i + 2, left = bad[i + 2];
+    if (bad[i + 2] > 0) {
+      REQUIRE(names.size() > i + 4);
+      CHECK(names[i + 3] == "v6");
+      CHECK(titles[i + 3].rfind("side check", 0) == 0);
+      // It starts from the first v6's positions: what differs is what it moved.
+      std::size_t differ = 0;
+      for (std::size_t v = 0; v < points[i + 1].size(); ++v) differ += points[i + 1][v] != points[i + 3][v];
+      CHECK(differ == moves[i + 3]);
+      CHECK(names[i + 4] == "v7");
+      end = i + 4;
+      left = std::min(bad[i + 2], bad[i + 4]);
+      if (bad[i + 4] >= bad[i + 2]) {
+        REQUIRE(names.size() > i + 5);
+        CHECK(names[i + 5] == "v7");
+        CHECK(titles[i + 5].rfind("kept: v7 from v6 without the side check", 0) == 0);
+        CHECK(points[i + 5] == points[i + 2]);
+        end = i + 5;
+      }
+    }
+    CHECK(bad[end] == left);
+    ends.push_back(end);
+    best = std::min(best, left);
   }
-  CHECK((v5.size() == 3 || bad[v7[v5.size() - 1]] == 0));
+  CHECK((v5.size() == 3 || bad[ends.back()] == 0));
   CHECK(v5.size() >= 2);
   // Attempts differ (other mSDM seeds) but start alike: the PCA targets
   // after v4 are the same.
@@ -331,7 +360,7 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   CHECK(names[i8 - 1] == "v7");
   CHECK(bad[i8 - 1] == best);
   bool from_an_attempt = false;
-  for (std::size_t a = 0; a < v5.size(); ++a) from_an_attempt |= points[v7[a]] == points[i8 - 1] && bad[v7[a]] == best;
+  for (const std::size_t e : ends) from_an_attempt |= points[e] == points[i8 - 1] && bad[e] == best;
   CHECK(from_an_attempt);
   CHECK(i4 < v5[0]);
   CHECK(!r.all_positive);  // and it says so, naming the tool that removes the cause
@@ -347,4 +376,19 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   one.on_stage = [&](const VsdmStage& st, const TetMesh&) { n5 += st.name == "v5"; };
   run_vsdm(model, spec, one);
   CHECK(n5 == 1);
+  // Without the side check: v5, v6, v7 per attempt, and no side check.
+  VsdmOptions paper = quick_options();
+  paper.inner_attempts = 2;
+  paper.side_check = false;
+  std::vector<std::string> seq;
+  paper.on_stage = [&](const VsdmStage& st, const TetMesh&) {
+    if (st.name == "v5" || st.name == "v6" || st.name == "v7") seq.push_back(st.name);
+    CHECK(st.title.find("side check") == std::string::npos);
+  };
+  run_vsdm(model, spec, paper);
+  REQUIRE(seq.size() >= 3);
+  for (std::size_t k = 0; k + 2 < seq.size() && seq[k] == "v5"; k += 3) {
+    CHECK(seq[k + 1] == "v6");
+    CHECK(seq[k + 2] == "v7");
+  }
 }
