@@ -436,7 +436,7 @@ certifies the result. target: a dict in the JSON form of `vsdm map --target`
 target file. options: seed, threads, mu_v, fill, sweeps, inner_margin,
 inner_attempts, quality_passes, quality_goal, max_ids (the tool's --seed,
 ... with its defaults and ranges), and the flags no_shell_fit (the inner
-targets as PCA places them), no_side_check (v6 as the paper's alone) and
+targets as PCA places them), no_side_check (no second v7 after the side check) and
 quiet (no progress lines on stderr).
 
 Returns the mapped points ((n, 3) float64; the tets and labels are the
