@@ -130,7 +130,14 @@ class RayIndex {
   }
 
  private:
-  int cell(double u) const { return std::clamp(static_cast<int>(std::floor((u + 1.0) * 0.5 * g_)), 0, g_ - 1); }
+  // The grid column of u in [-1, 1]; clamped before the cast (a NaN or an
+  // infinity from overflowing input gives an end cell, not undefined
+  // behaviour).
+  int cell(double u) const {
+    const double f = std::floor((u + 1.0) * 0.5 * g_);
+    if (!(f > 0)) return 0;
+    return f >= g_ - 1 ? g_ - 1 : static_cast<int>(f);
+  }
   std::size_t index(int face, int a, int b) const {
     return (static_cast<std::size_t>(face) * g_ + static_cast<std::size_t>(a)) * g_ + static_cast<std::size_t>(b);
   }

@@ -212,6 +212,21 @@ TEST_CASE("side check: a face whose plane holds the centre is crossed by no ray"
   CHECK(m.points[6] == p);
 }
 
+TEST_CASE("side check: huge and NaN positions are left where they are", "[side_check]") {
+  // Inner side far outside (the products overflow) and a NaN vertex: no
+  // crossing can be found, so both are undecided and keep their bits.
+  TetMesh m = with_vertices({{1e308, 1e308, 0}, {std::nan(""), 0, 0}, {2, 0.5, 0}}, {1, 1, 1});
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  const TetMesh before = m;
+  const vsdm::SideCheckReport r =
+      vsdm::put_on_their_side(m, topo, surface_fixed(6, m.points.size()), {surface_of(m, octahedron_faces())});
+  CHECK(r.surfaces[0].undecided == 2);
+  CHECK(r.surfaces[0].moved_in == 1);  // the third, as in the hand-computed case
+  CHECK(m.points[6] == before.points[6]);
+  CHECK(std::isnan(m.points[7][0]));
+  CHECK(m.points[7][1] == 0);
+}
+
 TEST_CASE("side check: the outer boundary (every tet inner) and bad sizes", "[side_check]") {
   TetMesh m = with_vertices({{3, 0, 0}, {0.2, 0.2, 0.2}}, {0, 0});
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
