@@ -218,25 +218,33 @@ TEST_CASE("vsdm map refuses bad input with clear errors", "[cli][map]") {
   CHECK_FALSE(fs::exists(d / "o.mesh"));
 }
 
-TEST_CASE("vsdm map --no-shell-fit keeps the inner target where PCA places it", "[cli][map]") {
-  // A cube holding a cube under a shell one cell thick: shallow (the
-  // shell's need, distance x S/V = 1 x 6 / 14, below 0.5), so v5 fits the
-  // automatic target to the shell's room unless told not to.
-  TempDir d;
+// A jittered cube of n^3 cells holding a cube of label 2 under a shell one
+// cell thick, written to d/c.mesh, and d/t.json mapping it onto the unit
+// ball with an automatic inner target: the map command both tests below
+// run, without v9.
+static std::string cube_in_cube(const TempDir& d, int n) {
   vsdm::CubeMeshOptions c;
-  c.n = 16;
+  c.n = n;
   c.jitter = 0.1;
   vsdm::TetMesh m = vsdm::make_cube_mesh(c);
   for (std::size_t t = 0; t < m.tets.size(); ++t) {
     vsdm::Point3 g{0, 0, 0};
     for (const auto v : m.tets[t])
       for (int k = 0; k < 3; ++k) g[k] += m.points[v][k] / 4;
-    if (std::min({g[0], g[1], g[2]}) > 1.0 / 16 && std::max({g[0], g[1], g[2]}) < 15.0 / 16) m.labels[t] = 2;
+    if (std::min({g[0], g[1], g[2]}) > 1.0 / n && std::max({g[0], g[1], g[2]}) < (n - 1.0) / n) m.labels[t] = 2;
   }
   vsdm::write_mesh(d / "c.mesh", m);
   write(d / "t.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
                       " \"inner\": [{\"label\": 2, \"shape\": \"auto\"}]}\n");
-  const std::string common = "map " + (d / "c.mesh") + " --target " + (d / "t.json") + " --quality-passes 0";
+  return "map " + (d / "c.mesh") + " --target " + (d / "t.json") + " --quality-passes 0";
+}
+
+TEST_CASE("vsdm map --no-shell-fit keeps the inner target where PCA places it", "[cli][map]") {
+  // A cube holding a cube under a shell one cell thick: shallow (the
+  // shell's need, distance x S/V = 1 x 6 / 14, below 0.5), so v5 fits the
+  // automatic target to the shell's room unless told not to.
+  TempDir d;
+  const std::string common = cube_in_cube(d, 16);
   const Run fit = run(common + " -o " + (d / "f.mesh") + " --report " + (d / "f.json"));
   const Run pca = run(common + " -o " + (d / "p.mesh") + " --report " + (d / "p.json") + " --no-shell-fit");
   INFO(fit.output);
@@ -265,20 +273,7 @@ TEST_CASE("vsdm map --no-shell-fit keeps the inner target where PCA places it", 
 
 TEST_CASE("vsdm map --no-side-check is in the report's options and turns the side check off", "[cli][map]") {
   TempDir d;
-  vsdm::CubeMeshOptions c;
-  c.n = 12;
-  c.jitter = 0.1;
-  vsdm::TetMesh m = vsdm::make_cube_mesh(c);
-  for (std::size_t t = 0; t < m.tets.size(); ++t) {
-    vsdm::Point3 g{0, 0, 0};
-    for (const auto v : m.tets[t])
-      for (int k = 0; k < 3; ++k) g[k] += m.points[v][k] / 4;
-    if (std::min({g[0], g[1], g[2]}) > 1.0 / 12 && std::max({g[0], g[1], g[2]}) < 11.0 / 12) m.labels[t] = 2;
-  }
-  vsdm::write_mesh(d / "c.mesh", m);
-  write(d / "t.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
-                      " \"inner\": [{\"label\": 2, \"shape\": \"auto\"}]}\n");
-  const std::string common = "map " + (d / "c.mesh") + " --target " + (d / "t.json") + " --quality-passes 0";
+  const std::string common = cube_in_cube(d, 12);
   const Run on = run(common + " -o " + (d / "on.mesh") + " --report " + (d / "on.json"));
   const Run off = run(common + " -o " + (d / "off.mesh") + " --report " + (d / "off.json") + " --no-side-check");
   INFO(on.output);
