@@ -135,7 +135,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   s.triangles = ico.triangles;
   const bool outer_boundary = b.u8() % 4 == 0;
   if (!outer_boundary)
-    for (const std::int32_t l : m.labels) s.inner_tet.push_back(static_cast<std::uint8_t>(l));
+    s.labels = {1};
   vsdm::SideCheckOptions opt;
   opt.offset = 0.01 + b.u8() / 255.0;
 

@@ -306,10 +306,7 @@ void Pipeline::side_check() {
     s.name = "IMS " + label_text(spec_.inner[k].labels);
     s.centre = inner_[k].centre();
     s.triangles = ims_tris_[k];
-    s.inner_tet.assign(model_.tets.size(), 0);
-    const auto& labels = spec_.inner[k].labels;
-    for (std::size_t t = 0; t < model_.tets.size(); ++t)
-      s.inner_tet[t] = std::find(labels.begin(), labels.end(), model_.labels[t]) != labels.end() ? 1 : 0;
+    s.labels = spec_.inner[k].labels;
     surfaces.push_back(std::move(s));
   }
   if (const std::optional<Point3> c = outer_->star_centre()) {
@@ -594,7 +591,7 @@ void Pipeline::inner_steps() {
     if (a > 0) r_.mapped.points = after_v4;
     v5(a);
     relax("v6", constrained_);
-    const std::vector<Point3> after_v6 = r_.mapped.points;
+    const std::vector<Point3> after_v6 = opt_.side_check ? r_.mapped.points : std::vector<Point3>{};
     correct("v7", true);
     std::size_t bad = r_.stages.back().census.zero + r_.stages.back().census.negative;
     // When v7 leaves tets: v7 again from v6's output with the side check

@@ -1,7 +1,6 @@
 #include "mapping/volume/side_check.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -88,7 +87,7 @@ class RayIndex {
           for (int j = box.v0; j <= box.v1; ++j) ++count[index(face, i, j) + 1];
         boxes.push_back(box);
       }
-      if (degenerate) spanning_.push_back(static_cast<std::int32_t>(t));
+      if (degenerate) degenerate_.push_back(static_cast<std::int32_t>(t));
     }
     for (std::size_t c = 0; c < cells; ++c) count[c + 1] += count[c];
     start_ = count;
@@ -122,7 +121,7 @@ class RayIndex {
     };
     const std::size_t k = index(c.face, cell(c.u), cell(c.v));
     for (std::size_t i = start_[k]; i < start_[k + 1]; ++i) test(items_[i]);
-    for (const std::int32_t t : spanning_) test(t);
+    for (const std::int32_t t : degenerate_) test(t);
     if (!any || s_hi - s_lo > 1e-9 * s_hi) return false;
     s_hit = s_lo;
     edge = mean_edge(s_.triangles[first]);
@@ -190,7 +189,7 @@ class RayIndex {
   const SideSurface& s_;
   int g_ = 1;
   std::vector<std::size_t> start_;
-  std::vector<std::int32_t> items_, spanning_;
+  std::vector<std::int32_t> items_, degenerate_;
   double r_min_ = INFINITY, r_max_ = 0;
 };
 
@@ -204,17 +203,13 @@ std::size_t SideCheckReport::moved() const {
 
 SideCheckReport put_on_their_side(TetMesh& mesh, const MeshTopology& topo, const std::vector<std::uint8_t>& fixed,
                                   const std::vector<SideSurface>& surfaces, const SideCheckOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
   const std::size_t nv = mesh.points.size();
-  if (fixed.size() != nv || topo.num_vertices() != nv || topo.num_tets() != mesh.tets.size())
-    throw std::invalid_argument("put_on_their_side: fixed, topology and mesh sizes differ");
+  if (fixed.size() != nv || topo.num_vertices() != nv || topo.num_tets() != mesh.tets.size() ||
+      mesh.labels.size() != mesh.tets.size())
+    throw std::invalid_argument("put_on_their_side: fixed, topology, tets and labels sizes differ");
   if (!(options.offset > 0) || !std::isfinite(options.offset))
     throw std::invalid_argument("put_on_their_side: the offset must be positive and finite");
   for (const SideSurface& s : surfaces) {
-    if (!s.inner_tet.empty() && s.inner_tet.size() != mesh.tets.size())
-      throw std::invalid_argument("put_on_their_side: surface " + s.name + ": inner_tet has " +
-                                  std::to_string(s.inner_tet.size()) + " entries for " + std::to_string(mesh.tets.size()) +
-                                  " tets");
     for (const Triangle& t : s.triangles)
       for (const std::int32_t v : t)
         if (v < 0 || static_cast<std::size_t>(v) >= nv)
@@ -231,7 +226,8 @@ SideCheckReport put_on_their_side(TetMesh& mesh, const MeshTopology& topo, const
         if (fixed[v]) continue;
         const IdRange ball = topo.one_ball(static_cast<std::int32_t>(v));
         if (ball.empty()) continue;
-        const bool inner = s.inner_tet.empty() || s.inner_tet[static_cast<std::size_t>(*ball.begin())] != 0;
+        const std::int32_t label = mesh.labels[static_cast<std::size_t>(*ball.begin())];
+        const bool inner = s.labels.empty() || std::find(s.labels.begin(), s.labels.end(), label) != s.labels.end();
         Point3& p = mesh.points[v];
         const double dist = norm(sub(p, s.centre));
         if (inner ? dist < index.r_min() : dist > index.r_max()) continue;
@@ -248,7 +244,6 @@ SideCheckReport put_on_their_side(TetMesh& mesh, const MeshTopology& topo, const
     }
     r.surfaces.push_back(sr);
   }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 

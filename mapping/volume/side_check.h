@@ -31,12 +31,13 @@
 // binary64 proposes: the positions are a better start for v7, not a claim;
 // the exact census after the stage counts what is left. Not always better:
 // vsdm map runs it only when v7 from the paper's v6 leaves tets, and keeps
-// the v7 run that leaves fewer (mapping/pipeline/vsdm_pipeline.cpp). Deterministic (one
-// pass in vertex order, surfaces in the order given; a vertex moved across
-// one surface is tested against the next where it now is). Work: one ray
-// test per vertex and surface that the distance bounds do not decide, each
-// against the triangles of one cube-map cell and those spanning cells'
-// faces.
+// the v7 run that leaves fewer (mapping/pipeline/vsdm_pipeline.cpp).
+// Deterministic (one pass in vertex order, surfaces in the order given; a
+// vertex moved across one surface is tested against the next where it now
+// is). Work: one ray test per vertex and surface that the distance bounds
+// do not decide, each against the triangles of one cube-map cell (and the
+// degenerate ones, whose plane passes through the centre, tested by every
+// ray).
 
 #include <cstddef>
 #include <cstdint>
@@ -53,9 +54,9 @@ struct SideSurface {
   std::string name;                ///< for the notes ("IMS 12", "OMS")
   Point3 centre{};                 ///< the star centre of the mapped surface
   std::vector<Triangle> triangles;  ///< the surface (vertex ids of the mesh)
-  /// One entry per tet: non-zero if the tet is on the surface's inner side
-  /// (in the structure). Empty: every tet is (the outer boundary).
-  std::vector<std::uint8_t> inner_tet;
+  /// The labels of the tets on the surface's inner side (the structure's).
+  /// Empty: every tet is (the outer boundary).
+  std::vector<std::int32_t> labels;
 };
 
 struct SideCheckOptions {
@@ -75,13 +76,13 @@ struct SideCheckSurfaceReport {
 struct SideCheckReport {
   std::vector<SideCheckSurfaceReport> surfaces;
   std::size_t moved() const;
-  double seconds = 0;
 };
 
 /// Moves the free vertices (fixed[v] == 0) on the wrong side of each
-/// surface across it, in place. std::invalid_argument for wrong sizes, a
-/// triangle with a vertex out of range, or an offset that is not positive
-/// and finite.
+/// surface across it, in place. A free vertex's side is its first tet's
+/// label (a free vertex is on no surface, so all its tets agree).
+/// std::invalid_argument for wrong sizes, a triangle with a vertex out of
+/// range, or an offset that is not positive and finite.
 SideCheckReport put_on_their_side(TetMesh& mesh, const MeshTopology& topo, const std::vector<std::uint8_t>& fixed,
                                   const std::vector<SideSurface>& surfaces, const SideCheckOptions& options = {});
 

@@ -52,12 +52,12 @@ TetMesh with_vertices(const std::vector<Point3>& extra, const std::vector<int>& 
   return m;
 }
 
-SideSurface surface_of(const TetMesh& m, std::vector<Triangle> tris) {
+SideSurface surface_of(std::vector<Triangle> tris) {
   SideSurface s;
   s.name = "test";
   s.centre = {0, 0, 0};
   s.triangles = std::move(tris);
-  for (const std::int32_t l : m.labels) s.inner_tet.push_back(l == 1 ? 1 : 0);
+  s.labels = {1};
   return s;
 }
 
@@ -103,7 +103,7 @@ TEST_CASE("side check: hand-computed moves across the octahedron", "[side_check]
   std::vector<std::uint8_t> fixed = surface_fixed(6, m.points.size());
   fixed[11] = 1;
   const TetMesh before = m;
-  const vsdm::SideCheckReport r = vsdm::put_on_their_side(m, topo, fixed, {surface_of(m, octahedron_faces())});
+  const vsdm::SideCheckReport r = vsdm::put_on_their_side(m, topo, fixed, {surface_of(octahedron_faces())});
   REQUIRE(r.surfaces.size() == 1);
   CHECK(r.surfaces[0].moved_out == 1);
   CHECK(r.surfaces[0].moved_in == 1);
@@ -131,11 +131,11 @@ TEST_CASE("side check: a vertex just inside lands at most halfway to the centre"
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
   const std::vector<std::uint8_t> fixed = surface_fixed(6, m.points.size());
   TetMesh m2 = m;
-  vsdm::put_on_their_side(m, topo, fixed, {surface_of(m, octahedron_faces())});
+  vsdm::put_on_their_side(m, topo, fixed, {surface_of(octahedron_faces())});
   CHECK(m.points[6][0] == Approx(1 - 0.1 * std::sqrt(2.0)).epsilon(1e-12));
   vsdm::SideCheckOptions big;
   big.offset = 100;
-  vsdm::put_on_their_side(m2, topo, fixed, {surface_of(m2, octahedron_faces())}, big);
+  vsdm::put_on_their_side(m2, topo, fixed, {surface_of(octahedron_faces())}, big);
   CHECK(m2.points[6][0] == Approx(0.5).epsilon(1e-12));
 }
 
@@ -168,7 +168,7 @@ TEST_CASE("side check: random star-shaped surfaces, checked by the winding numbe
     s.name = "star";
     s.centre = {0, 0, 0};
     s.triangles = ico.triangles;
-    for (const std::int32_t l : m.labels) s.inner_tet.push_back(static_cast<std::uint8_t>(l));
+    s.labels = {1};
     const vsdm::SideCheckReport r = vsdm::put_on_their_side(m, topo, fixed, {s});
     CHECK(r.surfaces[0].undecided == 0);
     std::size_t wrong_before = 0, moved = 0;
@@ -206,7 +206,7 @@ TEST_CASE("side check: a face whose plane holds the centre is crossed by no ray"
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
   const Point3 p = m.points[6];
   const vsdm::SideCheckReport r =
-      vsdm::put_on_their_side(m, topo, surface_fixed(6, m.points.size()), {surface_of(m, octahedron_faces())});
+      vsdm::put_on_their_side(m, topo, surface_fixed(6, m.points.size()), {surface_of(octahedron_faces())});
   CHECK(r.surfaces[0].undecided == 1);
   CHECK(r.moved() == 0);
   CHECK(m.points[6] == p);
@@ -219,7 +219,7 @@ TEST_CASE("side check: huge and NaN positions are left where they are", "[side_c
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
   const TetMesh before = m;
   const vsdm::SideCheckReport r =
-      vsdm::put_on_their_side(m, topo, surface_fixed(6, m.points.size()), {surface_of(m, octahedron_faces())});
+      vsdm::put_on_their_side(m, topo, surface_fixed(6, m.points.size()), {surface_of(octahedron_faces())});
   CHECK(r.surfaces[0].undecided == 2);
   CHECK(r.surfaces[0].moved_in == 1);  // the third, as in the hand-computed case
   CHECK(m.points[6] == before.points[6]);
@@ -231,18 +231,18 @@ TEST_CASE("side check: the outer boundary (every tet inner) and bad sizes", "[si
   TetMesh m = with_vertices({{3, 0, 0}, {0.2, 0.2, 0.2}}, {0, 0});
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
   const std::vector<std::uint8_t> fixed = surface_fixed(6, m.points.size());
-  SideSurface s = surface_of(m, octahedron_faces());
-  s.inner_tet.clear();  // every tet is inside: the OMS
+  SideSurface s = surface_of(octahedron_faces());
+  s.labels.clear();  // every tet is inside: the OMS
   const vsdm::SideCheckReport r = vsdm::put_on_their_side(m, topo, fixed, {s});
   CHECK(r.surfaces[0].moved_in == 1);
   CHECK(m.points[6][0] == Approx(1 - 0.1 * std::sqrt(2.0)).epsilon(1e-12));
   CHECK(m.points[7][0] == 0.2);
   CHECK(vsdm::side_check_note(r).find("test: 0 moved out, 1 moved in") != std::string::npos);
 
+  TetMesh short_labels = m;  // a label missing
+  short_labels.labels.pop_back();
+  CHECK_THROWS_AS(vsdm::put_on_their_side(short_labels, topo, fixed, {s}), std::invalid_argument);
   SideSurface bad = s;
-  bad.inner_tet = {1};
-  CHECK_THROWS_AS(vsdm::put_on_their_side(m, topo, fixed, {bad}), std::invalid_argument);
-  bad = s;
   bad.triangles.push_back({0, 1, 99});
   CHECK_THROWS_AS(vsdm::put_on_their_side(m, topo, fixed, {bad}), std::invalid_argument);
   CHECK_THROWS_AS(vsdm::put_on_their_side(m, topo, {1, 0}, {s}), std::invalid_argument);
