@@ -50,6 +50,8 @@ MapSettings map_settings(const Options& o) {
   opt.side_check = !o.flag("no-side-check");
   opt.inner_attempts = static_cast<std::size_t>(
       o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
+  opt.final_corrections = static_cast<std::size_t>(
+      o.int_value("final-corrections", static_cast<std::int64_t>(opt.final_corrections), 0, 100));
   opt.quality_passes = static_cast<std::size_t>(
       o.int_value("quality-passes", static_cast<std::int64_t>(opt.quality_passes), 0, 100000));
   opt.quality_goal = o.double_value("quality-goal", opt.quality_goal, 1.0, 1000.0);

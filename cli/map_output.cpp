@@ -199,6 +199,7 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("side_check").value(run.options.side_check);
   j.key("preserving_sweeps").value(static_cast<std::uint64_t>(run.options.preserving_sweeps));
   j.key("inner_attempts").value(static_cast<std::uint64_t>(run.options.inner_attempts));
+  j.key("final_corrections").value(static_cast<std::uint64_t>(run.options.final_corrections));
   j.key("threads").value(static_cast<std::uint64_t>(r.threads));  // used
   j.key("threads_requested").value(static_cast<std::uint64_t>(run.options.threads));  // 0: every core
   j.key("quality_passes").value(static_cast<std::uint64_t>(run.options.quality_passes));

@@ -434,7 +434,7 @@ certifies the result. target: a dict in the JSON form of `vsdm map --target`
 (docs/cli.md), e.g. {"outer": {"type": "sphere", "center": [0, 0, 0],
 "radius": 1}, "inner": [{"label": 12, "shape": "auto"}]}, or the path of a
 target file. options: seed, threads, mu_v, fill, sweeps, inner_margin,
-inner_attempts, quality_passes, quality_goal, max_ids (the tool's --seed,
+inner_attempts, final_corrections, quality_passes, quality_goal, max_ids (the tool's --seed,
 ... with its defaults and ranges), and the flags no_shell_fit (the inner
 targets as PCA places them), no_side_check (no second v7 after the side check) and
 quiet (no progress lines on stderr).

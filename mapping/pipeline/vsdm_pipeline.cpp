@@ -90,9 +90,10 @@ class Pipeline {
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void side_check();
-  void correct(const std::string& name, bool with_inner);
+  void correct(const std::string& name, bool with_inner, bool after_v8 = false);
+  void final_corrections();
   std::string sharp_near(const std::vector<std::int32_t>& tets) const;
-  VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed);
+  VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed, std::size_t round = 0);
   void v5(std::size_t attempt);
   void inner_steps();
   void v9();
@@ -322,12 +323,13 @@ void Pipeline::side_check() {
   stage_done(st, t0);
 }
 
-void Pipeline::correct(const std::string& name, bool with_inner) {
+void Pipeline::correct(const std::string& name, bool with_inner, bool after_v8) {
   const auto t0 = Clock::now();
   VsdmStage st;
   st.name = name;
   st.title = with_inner ? "Correction methods 1 and 2 (IMS along their ITS, OMS along the OTS)"
                         : "Correction method 1, and method 2 for OMS vertices along the OTS";
+  if (after_v8) st.title += ", again from v8's output";
   std::vector<ConstrainedSurface> surfaces;
   surfaces.push_back({outer_.get(), oms_tris_});
   SurfaceCorrectionOptions so;
@@ -439,7 +441,7 @@ std::string Pipeline::sharp_near(const std::vector<std::int32_t>& tets) const {
   return text;
 }
 
-VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<std::uint8_t>& fixed) {
+VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<std::uint8_t>& fixed, std::size_t round) {
   const auto t0 = Clock::now();
   VsdmStage st;
   st.name = name;
@@ -449,7 +451,9 @@ VolumeDistortion Pipeline::preserve(const std::string& name, const std::vector<s
   PreservingOptions po;
   po.mu_v = opt_.mu_v;
   po.fixed = fixed;
-  po.seed = opt_.seed + (name == "v4" ? 4 : 8);
+  // Each round of the final corrections visits the free vertices in another seeded order.
+  po.seed = opt_.seed + (name == "v4" ? 4 : 8) + 16 * round;
+  if (round > 0) st.title += " (again, after the correction of round " + std::to_string(round) + ", another vertex order)";
   po.max_sweeps = opt_.preserving_sweeps;
   po.threads = r_.threads;
   po.search = opt_.preserving_search;
@@ -642,6 +646,39 @@ void Pipeline::inner_steps() {
   stage_done(st, t0);
 }
 
+// After v8, while tets are left (VsdmOptions::final_corrections): rounds of
+// the correction again from v8's output, then v8 again (its free vertices
+// in another seeded order). v8 moves every free vertex of the ball and can
+// unlock a jam that v7 left: on brain_tetgen_q12 (TetGen, 665k tets) the
+// first round took 45 tets to 28. A round whose correction lowers nothing
+// is undone (a "v8" entry holding v8's output again), and the next round
+// starts from v8 in another order; so the map handed on is always a v8
+// output with no more tets than the last. Table 1 keeps the first v8's
+// "before" (the state after v7, as the paper's) and the last v8's "after".
+void Pipeline::final_corrections() {
+  const bool with_inner = !spec_.inner.empty();
+  const VolumeDistortion before_v8 = r_.table.before_v8;
+  for (std::size_t round = 1; round <= opt_.final_corrections; ++round) {
+    const std::size_t bad = r_.stages.back().census.zero + r_.stages.back().census.negative;
+    if (bad == 0) break;
+    const std::vector<Point3> v8_output = r_.mapped.points;
+    correct(with_inner ? "v7" : "v3", with_inner, true);
+    const std::size_t now = r_.stages.back().census.zero + r_.stages.back().census.negative;
+    if (now >= bad) {
+      const auto t0 = Clock::now();
+      r_.mapped.points = v8_output;
+      VsdmStage st;
+      st.name = "v8";
+      st.title = "kept: v8's output (the correction after it left " + std::to_string(now) + " non-positive tets, " +
+                 std::to_string(bad) + " before it)";
+      stage_done(st, t0);
+      if (round == opt_.final_corrections) break;
+    }
+    preserve("v8", constrained_, round);
+  }
+  r_.table.before_v8 = before_v8;
+}
+
 // The map's certificate on the positions in memory (the file's is the
 // caller's; shortest round-trip writing makes them the same doubles).
 bool Pipeline::certifies_in_memory() {
@@ -737,6 +774,7 @@ VsdmResult Pipeline::run() {
   preserve("v4", oms_);
   if (!spec_.inner.empty()) inner_steps();
   preserve("v8", constrained_);
+  final_corrections();
   r_.table.final_figures = r_.table.after_v8;
   if (opt_.quality_passes > 0 && r_.stages.back().census.all_positive()) {
     v9();

@@ -113,6 +113,12 @@ struct VsdmOptions {
   /// v4 with other mSDM seeds, up to this many attempts in all; the attempt
   /// with the fewest non-positive tets is kept (each is in the stage list).
   std::size_t inner_attempts = 3;
+  /// After v8, while tets are left, up to this many rounds of: the
+  /// correction (v7, or v3 without inner structures) again from v8's
+  /// output, undone when it lowers nothing, then v8 again with its free
+  /// vertices in another seeded order. 0: none, the paper's order. Only a
+  /// map that does not certify after v8 runs them.
+  std::size_t final_corrections = 4;
   /// v9: passes of the quality optimisation (0: no v9) and its goal (the
   /// elements scoring below it are worked on; 1 means "at the floors").
   std::size_t quality_passes = 40;

@@ -285,3 +285,23 @@ TEST_CASE("vsdm map --no-side-check is in the report's options and turns the sid
   // checks that); with the flag it never does.
   CHECK(roff.find("side check") == std::string::npos);
 }
+
+TEST_CASE("vsdm map --final-corrections is in the report's options, and its range is checked", "[cli][map]") {
+  TempDir d;
+  const std::string common = cube_in_cube(d, 12);
+  const Run byd = run(common + " -o " + (d / "a.mesh") + " --report " + (d / "a.json"));
+  const Run none = run(common + " -o " + (d / "b.mesh") + " --report " + (d / "b.json") + " --final-corrections 0");
+  INFO(byd.output);
+  INFO(none.output);
+  REQUIRE(byd.status == 0);
+  REQUIRE(none.status == 0);
+  CHECK(vsdm::read_file(d / "a.json").find("\"final_corrections\": 4") != std::string::npos);
+  CHECK(vsdm::read_file(d / "b.json").find("\"final_corrections\": 0") != std::string::npos);
+  // A map that certifies after v8 runs no final correction: the same bytes.
+  CHECK(vsdm::read_file(d / "a.mesh") == vsdm::read_file(d / "b.mesh"));
+  const Run bad = run(common + " -o " + (d / "z.mesh") + " --final-corrections 101");
+  INFO(bad.output);
+  CHECK(bad.status == 2);
+  CHECK(bad.output.find("final-corrections") != std::string::npos);
+  CHECK(!fs::exists(d / "z.mesh"));
+}

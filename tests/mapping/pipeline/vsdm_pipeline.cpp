@@ -355,13 +355,51 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   CHECK(points[v5[0]] != points[v5[1]]);
   // What v8 starts from is the best attempt's v7 (restored when an earlier
   // attempt was better: then a last "v7" entry holds it).
-  const std::size_t i8 = names.size() - 1;
-  REQUIRE(names[i8] == "v8");
+  const std::size_t i8 = static_cast<std::size_t>(std::find(names.begin(), names.end(), "v8") - names.begin());
+  REQUIRE(i8 < names.size());
   CHECK(names[i8 - 1] == "v7");
   CHECK(bad[i8 - 1] == best);
   bool from_an_attempt = false;
   for (const std::size_t e : ends) from_an_attempt |= points[e] == points[i8 - 1] && bad[e] == best;
   CHECK(from_an_attempt);
+  // After v8, tets are left, so the final corrections run: per round v7
+  // from the last v8's output; when it lowers nothing, a "v8" entry
+  // holding that output again; then v8 in another order (not after the
+  // last round's undone correction). The count never rises, and the map
+  // handed on is a v8 output.
+  REQUIRE(bad[i8] > 0);
+  std::size_t k = i8 + 1, rounds = 0, last_bad = bad[i8];
+  std::vector<Point3> last_v8 = points[i8];
+  while (k < names.size()) {
+    REQUIRE(names[k] == "v7");
+    CHECK(titles[k].find("again from v8's output") != std::string::npos);
+    CHECK(bad[k] <= last_bad);
+    ++rounds;
+    const bool undone = bad[k] >= last_bad;
+    ++k;
+    if (undone) {
+      REQUIRE(k < names.size());
+      CHECK(names[k] == "v8");
+      CHECK(titles[k].rfind("kept: v8's output", 0) == 0);
+      CHECK(points[k] == last_v8);
+      CHECK(bad[k] == last_bad);
+      ++k;
+      if (rounds == o.final_corrections) break;
+    }
+    REQUIRE(k < names.size());
+    CHECK(names[k] == "v8");
+    CHECK(titles[k].find("again, after the correction of round " + std::to_string(rounds)) != std::string::npos);
+    CHECK(bad[k] <= bad[k - 1]);
+    last_bad = bad[k];
+    last_v8 = points[k];
+    ++k;
+    if (last_bad == 0) break;
+  }
+  CHECK(k == names.size());
+  CHECK(rounds == o.final_corrections);  // the gap's tets cannot all go: every round runs
+  CHECK(names.back() == "v8");
+  CHECK(r.table.inverted == last_bad);
+  CHECK(r.mapped.points == points.back());
   CHECK(i4 < v5[0]);
   CHECK(!r.all_positive);  // and it says so, naming the tool that removes the cause
   CHECK(r.chords.four_ims_outside[0] >= 24);
@@ -369,13 +407,19 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   bool noted = false;
   for (const std::string& n : r.stages.front().notes) noted |= n.find("vsdm prepare removes both") != std::string::npos;
   CHECK(noted);
-  // One attempt: one v5.
+  // One attempt: one v5. No final corrections: nothing after v8.
   VsdmOptions one = quick_options();
   one.inner_attempts = 1;
+  one.final_corrections = 0;
   std::size_t n5 = 0;
-  one.on_stage = [&](const VsdmStage& st, const TetMesh&) { n5 += st.name == "v5"; };
+  std::vector<std::string> after_v8;
+  one.on_stage = [&](const VsdmStage& st, const TetMesh&) {
+    n5 += st.name == "v5";
+    if (!after_v8.empty() || st.name == "v8") after_v8.push_back(st.name);
+  };
   run_vsdm(model, spec, one);
   CHECK(n5 == 1);
+  CHECK(after_v8 == std::vector<std::string>{"v8"});
   // Without the side check: v5, v6, v7 per attempt, and no side check.
   VsdmOptions paper = quick_options();
   paper.inner_attempts = 2;
