@@ -73,6 +73,8 @@ def test_options_are_the_tools_with_its_messages(phantom):
     assert str(e.value) in cli.stderr
     with pytest.raises(vsdm.InputError, match="--seed expects an integer"):
         vsdm.map(points, tets, labels, BALL, seed=1.5)
+    with pytest.raises(vsdm.InputError, match=r"--final-corrections expects an integer in \[0, 100\], found '101'"):
+        vsdm.map(points, tets, labels, BALL, final_corrections=101)
     with pytest.raises(TypeError, match="unexpected keyword argument 'sead'.*seed"):
         vsdm.map(points, tets, labels, BALL, sead=1)
     with pytest.raises(vsdm.InputError, match="quiet: expected True or False"):
