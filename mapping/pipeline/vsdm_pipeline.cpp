@@ -92,6 +92,7 @@ class Pipeline {
   void side_check();
   void correct(const std::string& name, bool with_inner, bool after_v8 = false);
   void final_corrections();
+  std::size_t final_rounds_ = 0, before_final_ = 0;  // the final corrections' rounds, and the tets left before them
   std::string sharp_near(const std::vector<std::int32_t>& tets) const;
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed, std::size_t round = 0);
   void v5(std::size_t attempt);
@@ -658,9 +659,11 @@ void Pipeline::inner_steps() {
 void Pipeline::final_corrections() {
   const bool with_inner = !spec_.inner.empty();
   const VolumeDistortion before_v8 = r_.table.before_v8;
+  before_final_ = r_.stages.back().census.zero + r_.stages.back().census.negative;
   for (std::size_t round = 1; round <= opt_.final_corrections; ++round) {
     const std::size_t bad = r_.stages.back().census.zero + r_.stages.back().census.negative;
     if (bad == 0) break;
+    final_rounds_ = round;
     const std::vector<Point3> v8_output = r_.mapped.points;
     correct(with_inner ? "v7" : "v3", with_inner, true);
     const std::size_t now = r_.stages.back().census.zero + r_.stages.back().census.negative;
@@ -785,6 +788,10 @@ VsdmResult Pipeline::run() {
   if (!r_.all_positive) {
     const Census& c = r_.stages.back().census;
     r_.failure = std::to_string(c.zero + c.negative) + " non-positive tets are left after v8 (see the v3/v7 notes)";
+    if (final_rounds_ > 0)
+      r_.failure += " and " + std::to_string(final_rounds_) + (final_rounds_ == 1 ? " round" : " rounds") +
+                    " of final corrections (" + std::to_string(before_final_) + " -> " +
+                    std::to_string(c.zero + c.negative) + "; --final-corrections N allows more)";
     std::size_t oc = r_.chords.total_outer() + r_.chords.no_free_vertex;
     for (const std::size_t n : r_.chords.four_ims_outside) oc += n;
     if (oc > 0)

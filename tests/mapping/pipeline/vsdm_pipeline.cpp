@@ -404,6 +404,8 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   CHECK(!r.all_positive);  // and it says so, naming the tool that removes the cause
   CHECK(r.chords.four_ims_outside[0] >= 24);
   CHECK(r.failure.find("vsdm prepare removes them") != std::string::npos);
+  CHECK(r.failure.find("and " + std::to_string(o.final_corrections) + " rounds of final corrections (" +
+                       std::to_string(bad[i8]) + " -> " + std::to_string(last_bad) + ";") != std::string::npos);
   bool noted = false;
   for (const std::string& n : r.stages.front().notes) noted |= n.find("vsdm prepare removes both") != std::string::npos;
   CHECK(noted);
