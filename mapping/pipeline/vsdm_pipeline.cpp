@@ -92,6 +92,10 @@ class Pipeline {
   void side_check();
   void correct(const std::string& name, bool with_inner, bool after_v8 = false);
   void final_corrections();
+  // Non-positive tets the last stage left.
+  std::size_t left() const { return r_.stages.back().census.zero + r_.stages.back().census.negative; }
+  // Puts `points` back (a better state an earlier stage left) and records it as a stage entry.
+  void keep(const std::string& name, std::vector<Point3> points, const std::string& title);
   std::size_t final_rounds_ = 0, before_final_ = 0;  // the final corrections' rounds, and the tets left before them
   std::string sharp_near(const std::vector<std::int32_t>& tets) const;
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed, std::size_t round = 0);
@@ -581,6 +585,15 @@ void Pipeline::v5(std::size_t attempt) {
   stage_done(st, t0);
 }
 
+void Pipeline::keep(const std::string& name, std::vector<Point3> points, const std::string& title) {
+  const auto t0 = Clock::now();
+  r_.mapped.points = std::move(points);
+  VsdmStage st;
+  st.name = name;
+  st.title = title;
+  stage_done(st, t0);
+}
+
 // Steps v5-v7, attempted again from the state after v4 with other mSDM
 // seeds while v7 leaves non-positive tets (a jam of free vertices that
 // Correction method 1 cannot undo one vertex at a time depends on where
@@ -598,7 +611,7 @@ void Pipeline::inner_steps() {
     relax("v6", constrained_);
     const std::vector<Point3> after_v6 = opt_.side_check ? r_.mapped.points : std::vector<Point3>{};
     correct("v7", true);
-    std::size_t bad = r_.stages.back().census.zero + r_.stages.back().census.negative;
+    std::size_t bad = left();
     // When v7 leaves tets: v7 again from v6's output with the side check
     // (mapping/volume/side_check.h), and the run that leaves fewer is kept.
     // Only then: v7's outcome from a better start is not always better (on
@@ -607,22 +620,16 @@ void Pipeline::inner_steps() {
     // 1008 free vertices of the background inside putamen 51 and v7 189
     // tets around them (59 with the check).
     if (bad > 0 && opt_.side_check) {
-      const std::vector<Point3> without = r_.mapped.points;
+      std::vector<Point3> without = r_.mapped.points;
       r_.mapped.points = after_v6;
       side_check();
       correct("v7", true);
-      const std::size_t with = r_.stages.back().census.zero + r_.stages.back().census.negative;
-      if (with < bad) {
+      const std::size_t with = left();
+      if (with < bad)
         bad = with;
-      } else {
-        const auto t0 = Clock::now();
-        r_.mapped.points = without;
-        VsdmStage st;
-        st.name = "v7";
-        st.title = "kept: v7 from v6 without the side check (" + std::to_string(bad) + " non-positive tets, " +
-                   std::to_string(with) + " with it)";
-        stage_done(st, t0);
-      }
+      else
+        keep("v7", std::move(without), "kept: v7 from v6 without the side check (" + std::to_string(bad) +
+                                           " non-positive tets, " + std::to_string(with) + " with it)");
     }
     if (bad < best) {
       best = bad;
@@ -636,15 +643,10 @@ void Pipeline::inner_steps() {
     if (bad == 0) return;
   }
   if (best_attempt + 1 == attempts) return;  // the last attempt is the best: nothing to restore
-  const auto t0 = Clock::now();
-  r_.mapped.points = best_points;
   inner_ = best_inner;
   r_.inner_targets = best_poses;
-  VsdmStage st;
-  st.name = "v7";
-  st.title = "the best of " + std::to_string(attempts) + " attempts of v5-v7 kept: attempt " +
-             std::to_string(best_attempt + 1);
-  stage_done(st, t0);
+  keep("v7", std::move(best_points),
+       "the best of " + std::to_string(attempts) + " attempts of v5-v7 kept: attempt " + std::to_string(best_attempt + 1));
 }
 
 // After v8, while tets are left (VsdmOptions::final_corrections): rounds of
@@ -659,22 +661,17 @@ void Pipeline::inner_steps() {
 void Pipeline::final_corrections() {
   const bool with_inner = !spec_.inner.empty();
   const VolumeDistortion before_v8 = r_.table.before_v8;
-  before_final_ = r_.stages.back().census.zero + r_.stages.back().census.negative;
+  before_final_ = left();
   for (std::size_t round = 1; round <= opt_.final_corrections; ++round) {
-    const std::size_t bad = r_.stages.back().census.zero + r_.stages.back().census.negative;
+    const std::size_t bad = left();
     if (bad == 0) break;
     final_rounds_ = round;
-    const std::vector<Point3> v8_output = r_.mapped.points;
+    std::vector<Point3> v8_output = r_.mapped.points;
     correct(with_inner ? "v7" : "v3", with_inner, true);
-    const std::size_t now = r_.stages.back().census.zero + r_.stages.back().census.negative;
+    const std::size_t now = left();
     if (now >= bad) {
-      const auto t0 = Clock::now();
-      r_.mapped.points = v8_output;
-      VsdmStage st;
-      st.name = "v8";
-      st.title = "kept: v8's output (the correction after it left " + std::to_string(now) + " non-positive tets, " +
-                 std::to_string(bad) + " before it)";
-      stage_done(st, t0);
+      keep("v8", std::move(v8_output), "kept: v8's output (the correction after it left " + std::to_string(now) +
+                                           " non-positive tets, " + std::to_string(bad) + " before it)");
       if (round == opt_.final_corrections) break;
     }
     preserve("v8", constrained_, round);
