@@ -162,8 +162,8 @@ std::vector<CommandSpec> make_specs() {
         {"no-side-check", nullptr, "when v7 leaves non-positive tets, do not run it again from v6 with the free "
                                    "vertices on the wrong side of an IMS or the OMS moved across it"},
         {"inner-attempts", "N", "v5-v7 attempts with other mSDM seeds when v7 leaves non-positive tets (default 3)"},
-        {"final-corrections", "N", "rounds of v7 and v8 again after v8 while tets are left, each while the last "
-                                   "lowered their count; 0: none (default 4)"},
+        {"final-corrections", "N", "while v8 leaves non-positive tets, up to N rounds of v7 again from v8's output "
+                                   "and v8 again in another vertex order; 0: none (default 4)"},
         {"quality-passes", "N", "passes of v9, the max-min quality optimisation after v8, then 20 more at a time while the elements below the floors get fewer, up to 5 N; 0: no v9 (default 40)"},
         {"quality-goal", "G", "v9 works on the tets and surface triangles whose score (figure over floor) is below G "
                               "(default 2)"},
