@@ -12,6 +12,7 @@
 #include "kernel/mesh/topology.h"
 #include "mapping/certificate/map_certificate.h"
 #include "mapping/metrics/tet_quality.h"
+#include "mapping/metrics/volume_distortion.h"
 #include "kernel/repair/chords.h"
 #include "mapping/target/sphere_target.h"
 #include "mapping/pipeline/vsdm_pipeline.h"
@@ -400,6 +401,22 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   CHECK(names.back() == "v8");
   CHECK(r.table.inverted == last_bad);
   CHECK(r.mapped.points == points.back());
+  // Table 1: "before v8" is the state the first v8 started from (after v7),
+  // "after v8" the last v8's, whatever the rounds between. The figures are
+  // shares of tets and of the total volume, so the alignment's similarity
+  // does not change them; one tet's share of slack for rounding at the
+  // thresholds.
+  const auto figures = [&](const std::vector<Point3>& p) {
+    TetMesh m = model;
+    m.points = p;
+    return vsdm::volume_distortion(model, m);
+  };
+  const double one_tet = 100.0 / static_cast<double>(model.tets.size());
+  const vsdm::VolumeDistortion after_v7 = figures(points[i8 - 1]), last = figures(points.back());
+  CHECK(std::abs(r.table.before_v8.r_angle - after_v7.r_angle) <= one_tet);
+  CHECK(std::abs(r.table.before_v8.r_vol - after_v7.r_vol) <= one_tet);
+  CHECK(std::abs(r.table.after_v8.r_angle - last.r_angle) <= one_tet);
+  CHECK(std::abs(r.table.after_v8.r_vol - last.r_vol) <= one_tet);
   CHECK(i4 < v5[0]);
   CHECK(!r.all_positive);  // and it says so, naming the tool that removes the cause
   CHECK(r.chords.four_ims_outside[0] >= 24);
