@@ -51,7 +51,9 @@ class RayIndex {
     struct Box { std::int32_t t; int face, u0, u1, v0, v1; };
     std::vector<Box> boxes;
     std::vector<std::size_t> count(cells + 1, 0);
+    crossable_.resize(n);
     for (std::size_t t = 0; t < n; ++t) {
+      crossable_[t] = crossable(s.triangles[t]);
       const Triangle& tri = s.triangles[t];
       std::vector<Vec> poly;
       for (int i = 0; i < 3; ++i) {
@@ -113,7 +115,7 @@ class RayIndex {
     std::int32_t first = -1;  // the crossed triangle of smallest index gives the edge: the same in any order
     auto test = [&](std::int32_t t) {
       double s;
-      if (!hit(s_.triangles[t], d, s)) return;
+      if (!crossable_[static_cast<std::size_t>(t)] || !hit(s_.triangles[t], d, s)) return;
       if (!any || t < first) first = t;
       if (!any) { s_lo = s_hi = s; any = true; return; }
       s_lo = std::min(s_lo, s);
@@ -159,17 +161,21 @@ class RayIndex {
     }
     return out;
   }
+  // A triangle whose plane passes within 1e-12 of its reach from the
+  // centre is crossed by no ray: it is no face of a star about the centre,
+  // and a crossing at the centre would send a vertex there. Per triangle,
+  // once (the surface's vertices are fixed: the check moves free ones).
+  bool crossable(const Triangle& t) const {
+    const Point3& a = x_[t[0]];
+    const Vec n = cross(sub(x_[t[1]], a), sub(x_[t[2]], a));
+    const double reach = std::max({norm(sub(a, s_.centre)), norm(sub(x_[t[1]], s_.centre)), norm(sub(x_[t[2]], s_.centre))});
+    return std::abs(dot(n, sub(a, s_.centre))) > 1e-12 * norm(n) * reach;
+  }
   // Moller-Trumbore with the edges of the triangle included (a ray through
-  // an edge crosses both triangles at the same s). A triangle whose plane
-  // passes within 1e-12 of its reach from the centre is crossed by no ray: it is no face of a
-  // star about the centre, and a crossing at the centre would send a vertex
-  // there.
+  // an edge crosses both triangles at the same s).
   bool hit(const Triangle& t, const Vec& d, double& s) const {
     const Point3& a = x_[t[0]];
     const Vec e1 = sub(x_[t[1]], a), e2 = sub(x_[t[2]], a);
-    const Vec n = cross(e1, e2);
-    const double reach = std::max({norm(sub(a, s_.centre)), norm(sub(x_[t[1]], s_.centre)), norm(sub(x_[t[2]], s_.centre))});
-    if (!(std::abs(dot(n, sub(a, s_.centre))) > 1e-12 * norm(n) * reach)) return false;
     const Vec h = cross(d, e2);
     const double det = dot(e1, h);
     if (!(std::abs(det) > 0)) return false;
@@ -190,6 +196,7 @@ class RayIndex {
   int g_ = 1;
   std::vector<std::size_t> start_;
   std::vector<std::int32_t> items_, degenerate_;
+  std::vector<std::uint8_t> crossable_;  // per triangle (crossable())
   double r_min_ = INFINITY, r_max_ = 0;
 };
 
