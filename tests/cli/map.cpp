@@ -239,17 +239,33 @@ static std::string cube_in_cube(const TempDir& d, int n) {
   return "map " + (d / "c.mesh") + " --target " + (d / "t.json") + " --quality-passes 0";
 }
 
+// cube_in_cube(d, n) mapped twice, with the default options (a.mesh, a.json)
+// and with `flag` added (b.mesh, b.json): each run and its report.
+struct MapPair {
+  std::string common;  // the map command without -o, --report and the flag
+  Run plain, flagged;
+  std::string plain_json, flagged_json;
+};
+static MapPair map_with_and_without(const TempDir& d, int n, const std::string& flag) {
+  MapPair m;
+  const std::string& common = m.common = cube_in_cube(d, n);
+  m.plain = run(common + " -o " + (d / "a.mesh") + " --report " + (d / "a.json"));
+  m.flagged = run(common + " -o " + (d / "b.mesh") + " --report " + (d / "b.json") + " " + flag);
+  m.plain_json = vsdm::read_file(d / "a.json");
+  m.flagged_json = vsdm::read_file(d / "b.json");
+  return m;
+}
+
 TEST_CASE("vsdm map --no-shell-fit keeps the inner target where PCA places it", "[cli][map]") {
   // A cube holding a cube under a shell one cell thick: shallow (the
   // shell's need, distance x S/V = 1 x 6 / 14, below 0.5), so v5 fits the
   // automatic target to the shell's room unless told not to.
   TempDir d;
-  const std::string common = cube_in_cube(d, 16);
-  const Run fit = run(common + " -o " + (d / "f.mesh") + " --report " + (d / "f.json"));
-  const Run pca = run(common + " -o " + (d / "p.mesh") + " --report " + (d / "p.json") + " --no-shell-fit");
+  const MapPair m = map_with_and_without(d, 16, "--no-shell-fit");
+  const Run &fit = m.plain, &pca = m.flagged;
   INFO(fit.output);
   INFO(pca.output);
-  const std::string rf = vsdm::read_file(d / "f.json"), rp = vsdm::read_file(d / "p.json");
+  const std::string &rf = m.plain_json, &rp = m.flagged_json;
   CHECK(rf.find("\"inner_shell_fit\": true") != std::string::npos);
   CHECK(rp.find("\"inner_shell_fit\": false") != std::string::npos);
   // Both start from the same PCA placement (v5's first note); the fit moves
@@ -273,12 +289,10 @@ TEST_CASE("vsdm map --no-shell-fit keeps the inner target where PCA places it", 
 
 TEST_CASE("vsdm map --no-side-check is in the report's options and turns the side check off", "[cli][map]") {
   TempDir d;
-  const std::string common = cube_in_cube(d, 12);
-  const Run on = run(common + " -o " + (d / "on.mesh") + " --report " + (d / "on.json"));
-  const Run off = run(common + " -o " + (d / "off.mesh") + " --report " + (d / "off.json") + " --no-side-check");
-  INFO(on.output);
-  INFO(off.output);
-  const std::string ron = vsdm::read_file(d / "on.json"), roff = vsdm::read_file(d / "off.json");
+  const MapPair m = map_with_and_without(d, 12, "--no-side-check");
+  INFO(m.plain.output);
+  INFO(m.flagged.output);
+  const std::string &ron = m.plain_json, &roff = m.flagged_json;
   CHECK(ron.find("\"side_check\": true") != std::string::npos);
   CHECK(roff.find("\"side_check\": false") != std::string::npos);
   // The side check runs only where v7 leaves tets (tests/mapping/pipeline
@@ -288,18 +302,16 @@ TEST_CASE("vsdm map --no-side-check is in the report's options and turns the sid
 
 TEST_CASE("vsdm map --final-corrections is in the report's options, and its range is checked", "[cli][map]") {
   TempDir d;
-  const std::string common = cube_in_cube(d, 12);
-  const Run byd = run(common + " -o " + (d / "a.mesh") + " --report " + (d / "a.json"));
-  const Run none = run(common + " -o " + (d / "b.mesh") + " --report " + (d / "b.json") + " --final-corrections 0");
-  INFO(byd.output);
-  INFO(none.output);
-  REQUIRE(byd.status == 0);
-  REQUIRE(none.status == 0);
-  CHECK(vsdm::read_file(d / "a.json").find("\"final_corrections\": 4") != std::string::npos);
-  CHECK(vsdm::read_file(d / "b.json").find("\"final_corrections\": 0") != std::string::npos);
+  const MapPair m = map_with_and_without(d, 12, "--final-corrections 0");
+  INFO(m.plain.output);
+  INFO(m.flagged.output);
+  REQUIRE(m.plain.status == 0);
+  REQUIRE(m.flagged.status == 0);
+  CHECK(m.plain_json.find("\"final_corrections\": 4") != std::string::npos);
+  CHECK(m.flagged_json.find("\"final_corrections\": 0") != std::string::npos);
   // A map that certifies after v8 runs no final correction: the same bytes.
   CHECK(vsdm::read_file(d / "a.mesh") == vsdm::read_file(d / "b.mesh"));
-  const Run bad = run(common + " -o " + (d / "z.mesh") + " --final-corrections 101");
+  const Run bad = run(m.common + " -o " + (d / "z.mesh") + " --final-corrections 101");
   INFO(bad.output);
   CHECK(bad.status == 2);
   CHECK(bad.output.find("final-corrections") != std::string::npos);
