@@ -473,13 +473,42 @@ class Optimizer {
     refresh_totals();
   }
 
-  // The region lift (region_lift.h) of the tets below the floors, worst
-  // first, over the movable free vertices; the balls it moved measured again.
+  // The region lift (region_lift.h) of the elements below the floors, worst
+  // first, over the movable vertices: free ones in space, constrained ones
+  // along their target under the passes' exact rules (on target, no fold);
+  // the balls it moved measured again. A surface triangle's id for the lift
+  // is its place in the surfaces' triangles one after the other.
   RegionLiftReport lift() {
-    std::vector<std::uint8_t> free(m_.points.size(), 0), moved(m_.points.size(), 0);
-    for (std::size_t v = 0; v < free.size(); ++v) free[v] = movable_[v] && opt_.surface_of[v] < 0;
-    const RegionLiftReport r = lift_regions(m_, topo_, share0_, eta0_, inv_w1_, free, tet_scores_,
-                                            {opt_.volume_share_floor, opt_.shape_floor, opt_.goal, opt_.lift_seeds}, &moved);
+    std::vector<std::uint8_t> role(m_.points.size(), 0), moved(m_.points.size(), 0);
+    for (std::size_t v = 0; v < role.size(); ++v) role[v] = movable_[v] ? (opt_.surface_of[v] < 0 ? 1 : 2) : 0;
+    std::vector<std::size_t> base{0};
+    for (const ConstrainedSurface& s : surfaces_) base.push_back(base.back() + s.triangles.size());
+    const auto split = [&](std::int32_t id) {
+      const auto s = std::upper_bound(base.begin(), base.end(), static_cast<std::size_t>(id)) - base.begin() - 1;
+      return std::make_pair(static_cast<std::int32_t>(s), static_cast<std::int32_t>(static_cast<std::size_t>(id) - base[s]));
+    };
+    RegionLiftSurfaces slides;
+    slides.project = [&](std::int32_t v, const Point3& p) { return surfaces_[opt_.surface_of[v]].target->project(p); };
+    slides.normal = [&](std::int32_t v, const Point3& p) { return surfaces_[opt_.surface_of[v]].target->normal(p); };
+    slides.triangles = [&](std::int32_t v, std::vector<std::int32_t>& out) {
+      for (std::size_t r = tri_offsets_[v]; r < tri_offsets_[v + 1]; ++r)
+        out.push_back(static_cast<std::int32_t>(base[tri_refs_[r].first] + static_cast<std::size_t>(tri_refs_[r].second)));
+    };
+    slides.score = [&](std::int32_t id) {
+      const auto [si, f] = split(id);
+      return triangle_score(si, f);
+    };
+    slides.accept = [&](std::int32_t v) {
+      const TargetSurface& target = *surfaces_[opt_.surface_of[v]].target;
+      return target.distance(m_.points[v]) <= opt_.on_target_tolerance * target.size() && surface_positive(v);
+    };
+    for (std::size_t si = 0; si < surfaces_.size(); ++si)
+      for (std::size_t f = 0; f < surfaces_[si].triangles.size(); ++f)
+        if (triangle_scores_[si][f] < 1)
+          slides.seeds.push_back({triangle_scores_[si][f], static_cast<std::int32_t>(base[si] + f), surfaces_[si].triangles[f]});
+    const RegionLiftReport r =
+        lift_regions(m_, topo_, share0_, eta0_, inv_w1_, role, tet_scores_,
+                     {opt_.volume_share_floor, opt_.shape_floor, opt_.goal, opt_.lift_seeds}, &moved, &slides);
     for (std::size_t v = 0; v < moved.size(); ++v)
       if (moved[v]) {
         moved_[v] = 1;
@@ -700,7 +729,7 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     rep.converged = moves == 0 || (last.tets_below_goal == 0 && last.triangles_below_goal == 0) ||
                     (above_floors && small_gain);
   }
-  if (opt.lift_seeds > 0 && last.tets_below_floor > 0) {  // the region lift
+  if (opt.lift_seeds > 0 && last.tets_below_floor + last.triangles_below_floor > 0) {  // the region lift
     rep.lift = o.lift();
     tick(rep.passes, rep.lift.steps, false, true, true);
   }

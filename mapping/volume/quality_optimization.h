@@ -126,10 +126,12 @@ struct QualityOptimizationOptions {
   /// raised r_vol 61.2 -> 72.0 % and lowered r_angle 58.2 -> 57.9 %, below
   /// v8's; guarded, 58.5 / 67.6 %.
   bool guard_figures = true;
-  /// After the passes, while tets are below the floors: the region lift
-  /// (region_lift.h) of up to this many of them, worst first, before the
-  /// polish (0: none). On a TetGen head (323k tets) the passes left 3 tets
-  /// below the floors at a score of 0.917 for their last 30 passes.
+  /// After the passes, while elements (tets or surface triangles) are below
+  /// the floors: the region lift (region_lift.h) of up to this many of them,
+  /// worst first, free vertices in space and constrained ones along their
+  /// target, before the polish (0: none). On a TetGen head (323k tets) the
+  /// passes left 3 tets below the floors at a score of 0.917 for their last
+  /// 30 passes.
   std::size_t lift_seeds = 64;
   std::size_t max_visits = 2000000;  ///< vertex visits in all (the work budget)
   double on_target_tolerance = 1e-12;  ///< times target.size()

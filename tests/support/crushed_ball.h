@@ -13,6 +13,7 @@
 
 #include "kernel/exact/orientation.h"
 #include "kernel/mesh/topology.h"
+#include "mapping/metrics/surface_distortion.h"
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/rng.h"
 #include "mapping/target/sphere_target.h"
@@ -124,6 +125,74 @@ inline V9Inputs v9_inputs(const TetMesh& model, const TetMesh& m, double vf = 0.
                                     mean_ratio_magnitude(a, b, c, d), s.eta0[t], vf, sf));
   }
   return s;
+}
+
+// The lift's surfaces for a crushed ball's boundary on its sphere, as v9
+// builds them: triangle ids are places in c.model.boundary, a triangle's
+// score is v9's (area share and corner angles against the model's, the
+// mapped total held at its value now), a slide is accepted when the point
+// is within 1e-12 x the radius of the sphere and every triangle around it
+// is positive about the centre (filtered exact orientation). `refuse`, when
+// given, refuses the vertices it holds whatever their place.
+struct SphereSlides {
+  const SphereTarget& sphere;
+  const Crushed& c;
+  const TetMesh& m;
+  std::vector<std::vector<std::int32_t>> around;
+  std::vector<FaceShape> shape0;
+  double total0 = 0, total1 = 0;
+  std::vector<std::int32_t> refuse;
+  std::size_t accepts_asked = 0;
+
+  SphereSlides(const SphereTarget& s, const Crushed& crushed, const TetMesh& mesh)
+      : sphere(s), c(crushed), m(mesh), around(mesh.points.size()) {
+    for (std::size_t f = 0; f < c.model.boundary.size(); ++f)
+      for (const std::int32_t v : c.model.boundary[f]) around[v].push_back(static_cast<std::int32_t>(f));
+    shape0 = face_shapes(c.model.mesh.points, c.model.boundary);
+    total0 = total_area(shape0);
+    total1 = total_area(face_shapes(m.points, c.model.boundary));
+  }
+  double score(std::int32_t f) const {
+    const Triangle& t = c.model.boundary[f];
+    return triangle_floor_ratio(shape0[f], total0, face_shape(m.points[t[0]], m.points[t[1]], m.points[t[2]]),
+                                      total1, 0.01, 0.05);
+  }
+  double min_score() const {
+    double s = INFINITY;
+    for (std::size_t f = 0; f < c.model.boundary.size(); ++f) s = std::min(s, score(static_cast<std::int32_t>(f)));
+    return s;
+  }
+  RegionLiftSurfaces surfaces() {
+    RegionLiftSurfaces r;
+    r.project = [this](std::int32_t, const Point3& p) { return sphere.project(p); };
+    r.normal = [this](std::int32_t, const Point3& p) { return sphere.normal(p); };
+    r.triangles = [this](std::int32_t v, std::vector<std::int32_t>& out) {
+      out.insert(out.end(), around[v].begin(), around[v].end());
+    };
+    r.score = [this](std::int32_t f) { return score(f); };
+    r.accept = [this](std::int32_t v) {
+      ++accepts_asked;
+      if (std::find(refuse.begin(), refuse.end(), v) != refuse.end()) return false;
+      if (!(sphere.distance(m.points[v]) <= 1e-12 * sphere.size())) return false;
+      for (const std::int32_t f : around[v]) {
+        const Triangle& t = c.model.boundary[f];
+        if (orientation(sphere.centre(), m.points[t[0]], m.points[t[1]], m.points[t[2]]) != Sign::Positive)
+          return false;
+      }
+      return true;
+    };
+    for (std::size_t f = 0; f < c.model.boundary.size(); ++f)
+      r.seeds.push_back({score(static_cast<std::int32_t>(f)), static_cast<std::int32_t>(f), c.model.boundary[f]});
+    return r;
+  }
+};
+
+// Per vertex: 1 inside, 2 on the boundary (it slides), or 0 for both when
+// `slide` is false (the lift over the free vertices alone).
+inline std::vector<std::uint8_t> roles(const Crushed& c, bool slide) {
+  std::vector<std::uint8_t> r(c.model.surface_of.size());
+  for (std::size_t v = 0; v < r.size(); ++v) r[v] = c.model.surface_of[v] < 0 ? 1 : slide ? 2 : 0;
+  return r;
 }
 
 }  // namespace vsdm::test

@@ -7,6 +7,7 @@
 // move.
 #include "mapping/volume/region_lift.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 #include "kernel/exact/census.h"
 #include "kernel/exact/orientation.h"
 #include "kernel/mesh/topology.h"
+#include "mapping/metrics/surface_distortion.h"
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/volume/quality_optimization.h"
 #include "tests/support/crushed_ball.h"
@@ -192,4 +194,138 @@ TEST_CASE("the region lift refuses sizes that do not match the mesh", "[region_l
   CHECK_THROWS_AS(vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, {1, 1}, s.scores, {}), std::invalid_argument);
   CHECK_THROWS_AS(vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, movable, {0.5}, {}), std::invalid_argument);
   CHECK(m.points == octahedron({0.5, 0, 0}).points);
+}
+
+TEST_CASE("the region lift slides boundary vertices along their sphere: every tet positive, no triangle folded, "
+          "none off the sphere, the smallest scores never lower, and it reaches what free vertices alone cannot",
+          "[region_lift]") {
+  const vsdm::SphereTarget sphere({0.1, 0.2, -0.3}, 1.5);
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, seed);
+    const TetMesh input = c.mapped.mesh;
+    REQUIRE(vsdm::exact_census(input).all_positive());
+    REQUIRE(vsdm::test::folded(input.points, c.model.boundary, sphere.centre()) == 0);
+    const vsdm::test::V9Inputs s = vsdm::test::v9_inputs(c.model.mesh, input);
+    const double tets_before = vsdm::test::min_tet_score(c.model.mesh, input);
+    // Free vertices alone.
+    TetMesh alone = input;
+    vsdm::test::SphereSlides none(sphere, c, alone);
+    vsdm::RegionLiftSurfaces ns = none.surfaces();
+    const vsdm::RegionLiftReport r0 =
+        vsdm::lift_regions(alone, c.topo, s.share0, s.eta0, s.inv_total, vsdm::test::roles(c, false), s.scores, {}, nullptr, &ns);
+    // With the boundary sliding.
+    TetMesh& m = c.mapped.mesh;
+    vsdm::test::SphereSlides slides(sphere, c, m);
+    const double triangles_before = slides.min_score();
+    vsdm::RegionLiftSurfaces ss = slides.surfaces();
+    std::vector<std::uint8_t> moved;
+    const std::vector<std::uint8_t> role = vsdm::test::roles(c, true);
+    const vsdm::RegionLiftReport r =
+        vsdm::lift_regions(m, c.topo, s.share0, s.eta0, s.inv_total, role, s.scores, {}, &moved, &ss);
+    INFO("seed " << seed << ": " << vsdm::lift_note(r) << "; alone: " << vsdm::lift_note(r0));
+    CHECK(vsdm::test::oracle_non_positive(m) == 0);
+    CHECK(vsdm::test::folded(m.points, c.model.boundary, sphere.centre()) == 0);
+    std::size_t changed = 0, slid = 0;
+    for (std::size_t v = 0; v < m.points.size(); ++v) {
+      const bool same = std::memcmp(&m.points[v], &input.points[v], sizeof(Point3)) == 0;
+      CHECK(moved[v] == !same);
+      changed += !same;
+      if (role[v] == 2 && !same) {
+        ++slid;
+        CHECK(sphere.distance(m.points[v]) <= 1e-12 * sphere.size());
+      }
+    }
+    CHECK(changed == r.moved);
+    CHECK(slid == r.slid);
+    // The lift's leximin holds the totals fixed; the metrics sum them again.
+    const double tets_after = vsdm::test::min_tet_score(c.model.mesh, m);
+    vsdm::test::SphereSlides after(sphere, c, m);
+    const double triangles_after = after.min_score();
+    INFO(std::scientific << "tets " << tets_before << " -> " << tets_after << " (alone "
+                         << vsdm::test::min_tet_score(c.model.mesh, alone) << "), triangles " << triangles_before
+                         << " -> " << triangles_after);
+    CHECK(std::min(tets_after, triangles_after) >=
+          std::min(tets_before, triangles_before) * (1 - 1e-6));
+    // Every element of these balls ends above the floors; the free vertices
+    // alone leave the crushed boundary triangles (and their tets) as they are.
+    CHECK(std::min(tets_after, triangles_after) >= 1);
+    CHECK(std::min(vsdm::test::min_tet_score(c.model.mesh, alone), vsdm::test::SphereSlides(sphere, c, alone).min_score()) < 0.01);
+    CHECK(r0.slid == 0);
+  }
+}
+
+TEST_CASE("a slide that the rules refuse stays put, bit for bit, and the rest of its region still moves",
+          "[region_lift]") {
+  const vsdm::SphereTarget sphere({0, 0, 0}, 1.0);
+  std::size_t others = 0;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, seed);
+    TetMesh& m = c.mapped.mesh;
+    const TetMesh input = m;
+    const vsdm::test::V9Inputs s = vsdm::test::v9_inputs(c.model.mesh, m);
+    vsdm::test::SphereSlides slides(sphere, c, m);
+    // Refused: every other boundary vertex.
+    for (std::size_t v = 0; v < m.points.size(); ++v)
+      if (c.model.surface_of[v] == 0 && v % 2 == 0) slides.refuse.push_back(static_cast<std::int32_t>(v));
+    vsdm::RegionLiftSurfaces ss = slides.surfaces();
+    const vsdm::RegionLiftReport r =
+        vsdm::lift_regions(m, c.topo, s.share0, s.eta0, s.inv_total, vsdm::test::roles(c, true), s.scores, {}, nullptr, &ss);
+    INFO("seed " << seed << ": " << vsdm::lift_note(r));
+    for (const std::int32_t v : slides.refuse) CHECK(std::memcmp(&m.points[v], &input.points[v], sizeof(Point3)) == 0);
+    CHECK(slides.accepts_asked > 0);
+    CHECK(vsdm::test::oracle_non_positive(m) == 0);
+    CHECK(vsdm::test::folded(m.points, c.model.boundary, sphere.centre()) == 0);
+    others += r.slid;
+  }
+  CHECK(others > 0);  // the odd ones slid
+}
+
+TEST_CASE("the region lift refuses a sliding vertex without surfaces, and roles above 2", "[region_lift]") {
+  const TetMesh model = octahedron({0, 0, 0});
+  TetMesh m = octahedron({0.5, 0, 0});
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  const vsdm::test::V9Inputs s = vsdm::test::v9_inputs(model, m);
+  std::vector<std::uint8_t> role(7, 1);
+  role[0] = 2;
+  CHECK_THROWS_AS(vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, role, s.scores, {}), std::invalid_argument);
+  vsdm::RegionLiftSurfaces partial;
+  partial.project = [](std::int32_t, const Point3& p) { return p; };
+  CHECK_THROWS_AS(vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, role, s.scores, {}, nullptr, &partial),
+                  std::invalid_argument);
+  role[0] = 3;
+  CHECK_THROWS_AS(vsdm::lift_regions(m, topo, s.share0, s.eta0, s.inv_total, role, s.scores, {}), std::invalid_argument);
+  CHECK(m.points == octahedron({0.5, 0, 0}).points);
+}
+
+TEST_CASE("the max-min direction lifts crushed balls that the soft minimum's gradient alone leaves below the floors",
+          "[region_lift]") {
+  // Where several elements sit near the floors, the soft minimum's
+  // weighted sum of their gradients can point where the smallest falls;
+  // the point of least norm in the hull of the near-smallest gradients
+  // raises them all at first order. Counted over 30 crushed balls.
+  const vsdm::SphereTarget sphere({0.1, 0.2, -0.3}, 1.0);
+  std::size_t balls = 0, lifted = 0, lifted_by_gradient = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 4, seed);
+    if (!vsdm::exact_census(c.mapped.mesh).all_positive()) continue;
+    ++balls;
+    const vsdm::test::V9Inputs s = vsdm::test::v9_inputs(c.model.mesh, c.mapped.mesh);
+    for (const bool maxmin : {true, false}) {
+      TetMesh m = c.mapped.mesh;
+      vsdm::test::SphereSlides slides(sphere, c, m);
+      vsdm::RegionLiftSurfaces ss = slides.surfaces();
+      vsdm::RegionLiftOptions o;
+      o.maxmin_direction = maxmin;
+      vsdm::lift_regions(m, c.topo, s.share0, s.eta0, s.inv_total, vsdm::test::roles(c, true), s.scores, o, nullptr, &ss);
+      CHECK(vsdm::test::oracle_non_positive(m) == 0);
+      CHECK(vsdm::test::folded(m.points, c.model.boundary, sphere.centre()) == 0);
+      const bool above = std::min(vsdm::test::min_tet_score(c.model.mesh, m),
+                                  vsdm::test::SphereSlides(sphere, c, m).min_score()) >= 1;
+      (maxmin ? lifted : lifted_by_gradient) += above;
+    }
+  }
+  INFO(balls << " balls: " << lifted << " lifted above the floors, " << lifted_by_gradient << " by the gradient alone");
+  CHECK(balls >= 25);
+  CHECK(lifted == balls);
+  CHECK(lifted_by_gradient < lifted);
 }
