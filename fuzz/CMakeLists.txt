@@ -84,5 +84,7 @@ vsdm_add_fuzzer(fuzz_correction_budget vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRA
 vsdm_add_fuzzer(fuzz_jam_breaker vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # v9's region lift (mapping/volume/region_lift.h) on crushed and tangled cubes, against GMP rationals.
 vsdm_add_fuzzer(fuzz_region_lift vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# The same with the boundary of crushed balls sliding along their sphere (RegionLiftSurfaces), against GMP rationals.
+vsdm_add_fuzzer(fuzz_region_lift_slides vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # v6's side check (mapping/volume/side_check.h) on star-shaped surfaces, the sides judged exactly (GMP).
 vsdm_add_fuzzer(fuzz_side_check vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
