@@ -19,11 +19,15 @@
 
 namespace vsdm::fuzz {
 
+/// Whether tet k of m is strictly positive by its rational orientation.
+inline bool rational_positive(const TetMesh& m, const Tet& k) {
+  return test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) == Sign::Positive;
+}
+
 /// Tets whose rational orientation is not strictly positive.
 inline std::size_t rational_non_positive(const TetMesh& m) {
   std::size_t n = 0;
-  for (const Tet& q : m.tets)
-    n += test::rational_orientation(m.points[q[0]], m.points[q[1]], m.points[q[2]], m.points[q[3]]) != Sign::Positive;
+  for (const Tet& q : m.tets) n += !rational_positive(m, q);
   return n;
 }
 

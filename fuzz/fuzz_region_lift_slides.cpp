@@ -43,19 +43,14 @@
 namespace {
 
 using vsdm::Point3;
-using vsdm::Sign;
 using vsdm::TetMesh;
 using vsdm::fuzz::Bytes;
 using vsdm::fuzz::rational_non_positive;
+using vsdm::fuzz::rational_positive;
 
 [[noreturn]] void fail(const std::string& what) {
   std::fprintf(stderr, "\nvsdm region lift (slides) check failed: %s\n", what.c_str());
   __builtin_trap();
-}
-
-bool rational_positive(const TetMesh& m, const vsdm::Tet& k) {
-  return vsdm::test::rational_orientation(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]) ==
-         Sign::Positive;
 }
 
 }  // namespace
