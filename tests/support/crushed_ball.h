@@ -3,8 +3,9 @@
 // sphere whose mapped copy has crushed tets around a few interior vertices
 // and crushed boundary triangles around a few boundary vertices, each
 // crushed as far as the exact (GMP) oracle allows; the figures the tests
-// compare, from mapping/metrics (independent of v9's own scores); and the
-// region lift's inputs (v9's per-tet model shares, mean ratios and scores).
+// compare, from mapping/metrics (independent of v9's own scores); the
+// region lift's inputs (v9's per-tet model shares, mean ratios and scores);
+// and its surfaces for the boundary sliding along the sphere (SphereSlides).
 
 #include <algorithm>
 #include <cmath>
