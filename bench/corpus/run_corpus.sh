@@ -17,7 +17,8 @@
 # NAME... runs only those meshes of OUT/manifest.tsv. A mesh whose map
 # report exists is not run again (delete OUT/reports/NAME.map.json to redo
 # it). MAP_TIMEOUT (seconds, default 1800) kills a map that runs longer; the
-# table then says so. VSDM as for build_corpus.sh.
+# table then says so. PREPARE_ARGS (words, default none) go to every
+# prepare, e.g. PREPARE_ARGS=--blunt-tips. VSDM as for build_corpus.sh.
 set -uo pipefail
 
 [ "$#" -ge 1 ] || { echo "usage: bash bench/corpus/run_corpus.sh OUT [NAME...]" >&2; exit 2; }
@@ -27,6 +28,7 @@ shift
 only=("$@")
 vsdm=${VSDM:-$root/build/cli/vsdm}
 timeout_s=${MAP_TIMEOUT:-1800}
+read -r -a prepare_args <<<"${PREPARE_ARGS:-}"
 manifest=$out/manifest.tsv
 [ -f "$manifest" ] || { echo "run_corpus: no $manifest (run build_corpus.sh first)" >&2; exit 2; }
 mkdir -p "$out/prepared" "$out/mapped" "$out/reports" "$out/targets" "$out/logs"
@@ -49,7 +51,7 @@ while IFS=$'\t' read -r name mesher file labels; do
   fi
   prepared=$out/prepared/$name.mesh
   /usr/bin/time -v -o "$out/reports/$name.prepare.time" "$vsdm" prepare "$out/$file" "$prepared" ${inner[@]+"${inner[@]}"} \
-    --report "$out/reports/$name.prepare.json" >"$out/logs/$name.prepare.log" 2>&1
+    ${prepare_args[@]+"${prepare_args[@]}"} --report "$out/reports/$name.prepare.json" >"$out/logs/$name.prepare.log" 2>&1
   status=$?
   if [ "$status" -ne 0 ]; then
     echo "   prepare refused (exit $status): $(grep -m1 -E 'verdict|error' "$out/logs/$name.prepare.log")"
