@@ -331,6 +331,8 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("peak_rss_mib").value(run.peak_mib);
   j.key("certified").value(run.certified);
   j.key("verdict").value(run.verdict());
+  // Why it did not certify (the text report's "why" line; empty when it did).
+  j.key("why").value(!run.certified ? r.failure : std::string());
   j.key("exit_code").value(exit_code);
   j.end_object();
   return j.str();

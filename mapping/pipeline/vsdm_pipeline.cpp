@@ -789,6 +789,17 @@ VsdmResult Pipeline::run() {
       r_.failure += " and " + std::to_string(final_rounds_) + (final_rounds_ == 1 ? " round" : " rounds") +
                     " of final corrections (" + std::to_string(before_final_) + " -> " +
                     std::to_string(c.zero + c.negative) + "; --final-corrections N allows more)";
+    // Tets left at a structure's sharp tips: the repair that can reach them
+    // is prepare's. On brain_tetgen_q12 and _a2 (TetGen) every tet left sat
+    // there, and with --blunt-tips both certify; on the corpus's handles
+    // (whose repair is prepare's budget) it left as many or more, hence
+    // "may help".
+    std::vector<std::int32_t> bad = c.negative_ids;
+    bad.insert(bad.end(), c.zero_ids.begin(), c.zero_ids.end());
+    const std::string sharp = sharp_near(bad);
+    if (!sharp.empty())
+      r_.failure += "; they are" + sharp.substr(1) +
+                    ": vsdm prepare --blunt-tips may help (it takes a structure's tets at such tips out of it)";
     std::size_t oc = r_.chords.total_outer() + r_.chords.no_free_vertex;
     for (const std::size_t n : r_.chords.four_ims_outside) oc += n;
     if (oc > 0)

@@ -42,6 +42,7 @@ def test_the_certificate_is_of_the_returned_doubles(phantom, py_map):
     assert report["output"]["sha256"] == digest(mapped, tets, labels)
     assert report["input"]["model"]["sha256"] == digest(points, tets, labels)
     assert report["verdict"].startswith("CERTIFIED: all %d tets of the returned points" % len(tets))
+    assert report["why"] == ""  # the reason a map did not certify: none
     # again, independently of the report: the exact census of the returned
     # doubles, and every boundary vertex on the unit sphere
     c = vsdm.census(mapped, tets)

@@ -16,6 +16,7 @@
 #include "tests/support/temp_dir.h"
 
 #include "tests/support/exact_oracle.h"
+#include "tests/support/labelled_cube.h"
 #include "io/common/file_util.h"
 #include "io/mesh/mesh_io.h"
 #include "kernel/generate/cube_mesh.h"
@@ -316,4 +317,41 @@ TEST_CASE("vsdm map --final-corrections is in the report's options, and its rang
   CHECK(bad.status == 2);
   CHECK(bad.output.find("final-corrections") != std::string::npos);
   CHECK(!fs::exists(d / "z.mesh"));
+}
+
+TEST_CASE("vsdm map says why a map does not certify, in the text and in the JSON report", "[cli][map]") {
+  // A C-shaped structure (two columns and a bridge in a 6^3 cube): the tets
+  // in its gap have four IMS vertices, so no stage can make them all
+  // positive (the pipeline test's model), and no vertex there is sharp.
+  TempDir d;
+  const vsdm::TetMesh m = vsdm::test::labelled_cube(6, [](int i, int j, int k) {
+    const bool column = (i == 1 || i == 3) && j >= 2 && j <= 3 && k >= 2 && k <= 4;
+    const bool bridge = i == 2 && j >= 2 && j <= 3 && k == 4;
+    return column || bridge ? 12 : 1;
+  });
+  vsdm::write_mesh(d / "c.mesh", m);
+  write(d / "t.json", "{\"outer\": {\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1},\n"
+                      " \"inner\": [{\"label\": 12, \"shape\": \"auto\"}]}\n");
+  const Run r = run("map " + (d / "c.mesh") + " --target " + (d / "t.json") + " -o " + (d / "o.mesh") + " --report " +
+                    (d / "r.json") + " --inner-attempts 1 --final-corrections 1");
+  INFO(r.output);
+  CHECK(r.status == 1);
+  const std::string why = "non-positive tets are left after v8 (see the v3/v7 notes) and 1 round of final corrections";
+  CHECK(r.output.find("  why        ") != std::string::npos);
+  CHECK(r.output.find(why) != std::string::npos);
+  CHECK(r.output.find("vsdm prepare removes them") != std::string::npos);
+  CHECK(r.output.find("--blunt-tips") == std::string::npos);  // no tet left at a sharp tip
+  const std::string json = vsdm::read_file(d / "r.json");
+  CHECK(json.find("\"certified\": false") != std::string::npos);
+  const std::size_t at = json.find("\"why\": \"");
+  REQUIRE(at != std::string::npos);
+  CHECK(json.find(why, at) != std::string::npos);
+  CHECK(json.find("vsdm prepare removes them", at) != std::string::npos);
+  CHECK(json.find("\"exit_code\": 1") != std::string::npos);
+  // A certified map's report has an empty reason.
+  const Run ok = run(cube_in_cube(d, 6) + " -o " + (d / "k.mesh") + " --report " + (d / "k.json"));
+  INFO(ok.output);
+  REQUIRE(ok.status == 0);
+  CHECK(vsdm::read_file(d / "k.json").find("\"why\": \"\"") != std::string::npos);
+  CHECK(ok.output.find("  why        ") == std::string::npos);
 }
