@@ -314,8 +314,8 @@ TEST_CASE("the max-min direction lifts crushed balls that the soft minimum's gra
       TetMesh m = c.mapped.mesh;
       vsdm::test::SphereSlides slides(sphere, c, m);
       vsdm::RegionLiftSurfaces ss = slides.surfaces();
-      vsdm::RegionLiftOptions o;
-      o.maxmin_direction = maxmin;
+      vsdm::RegionLiftOptions o;  // the default: the max-min direction first
+      if (!maxmin) o.maxmin_direction = false;
       vsdm::lift_regions(m, c.topo, s.share0, s.eta0, s.inv_total, vsdm::test::roles(c, true), s.scores, o, nullptr, &ss);
       CHECK(vsdm::test::oracle_non_positive(m) == 0);
       CHECK(vsdm::test::folded(m.points, c.model.boundary, sphere.centre()) == 0);
