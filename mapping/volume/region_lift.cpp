@@ -85,23 +85,23 @@ class Lift {
         }
     std::sort(e_.begin(), e_.end());
     // The surface triangles around the sliding vertices: f_ (ascending ids),
-    // and per sliding vertex (in R's order) the indices into f_ of its own.
-    std::vector<std::int32_t> ids;
-    for (const std::int32_t v : r_)
-      if (movable_[v] == 2) {
-        ids.clear();
-        surfaces_->triangles(v, ids);
-        f_.insert(f_.end(), ids.begin(), ids.end());
+    // per sliding vertex (in R's order) the indices into f_ of its own, and
+    // per triangle of f_ the sliding vertices of R on it (asked once each).
+    std::vector<std::vector<std::int32_t>> ids(r_.size());
+    for (std::size_t i = 0; i < r_.size(); ++i)
+      if (movable_[r_[i]] == 2) {
+        surfaces_->triangles(r_[i], ids[i]);
+        f_.insert(f_.end(), ids[i].begin(), ids[i].end());
       }
     std::sort(f_.begin(), f_.end());
     f_.erase(std::unique(f_.begin(), f_.end()), f_.end());
     around_.assign(r_.size(), {});
+    members_.assign(f_.size(), {});
     for (std::size_t i = 0; i < r_.size(); ++i)
-      if (movable_[r_[i]] == 2) {
-        ids.clear();
-        surfaces_->triangles(r_[i], ids);
-        for (const std::int32_t id : ids)
-          around_[i].push_back(static_cast<std::size_t>(std::lower_bound(f_.begin(), f_.end(), id) - f_.begin()));
+      for (const std::int32_t id : ids[i]) {
+        const auto k = static_cast<std::size_t>(std::lower_bound(f_.begin(), f_.end(), id) - f_.begin());
+        around_[i].push_back(k);
+        members_[k].push_back(r_[i]);
       }
     measure(cur_);
     sorted_capped(cur_, front_);
@@ -244,15 +244,11 @@ class Lift {
       grad_.clear();
       const bool tet = i < nt;
       const std::int32_t* vs = tet ? m_.tets[e_[i]].data() : nullptr;
-      std::vector<std::int32_t> tri;
-      if (!tet)
-        for (std::size_t r = 0; r < r_.size(); ++r)
-          if (movable_[r_[r]] == 2 && std::find(around_[r].begin(), around_[r].end(), i - nt) != around_[r].end())
-            tri.push_back(r_[r]);
-      const std::size_t count = tet ? 4 : tri.size();
+      const std::vector<std::int32_t>* tri = tet ? nullptr : &members_[i - nt];
+      const std::size_t count = tet ? 4 : tri->size();
       bool finite = true;
       for (std::size_t j = 0; j < count; ++j) {
-        const std::int32_t v = tet ? vs[j] : tri[j];
+        const std::int32_t v = tet ? vs[j] : (*tri)[j];
         const std::int32_t r = slot_[v];
         if (r < 0) continue;
         for (int c = 0; c < 3; ++c) {
@@ -374,6 +370,7 @@ class Lift {
   std::vector<std::uint8_t> in_e_;  // per tet: in e_
   std::vector<std::int32_t> r_, e_, f_;  // R, E's tets, E's surface triangles (the caller's ids)
   std::vector<std::vector<std::size_t>> around_;  // per vertex of R: indices into f_ of its triangles
+  std::vector<std::vector<std::int32_t>> members_;  // per triangle of f_: the sliding vertices of R on it
   std::vector<double> cur_, front_, trial_, trial_front_, g_;
   std::vector<std::pair<std::size_t, double>> grad_;                 // maxmin_direction's scratch
   std::vector<std::vector<std::pair<std::size_t, double>>> grads_;  // its active gradients
