@@ -146,7 +146,8 @@ class Repair {
   void structure_contact();
   void topology(std::size_t k);
   std::size_t trim_stubs(std::size_t k);
-  void blunt_tips(std::size_t k);
+  std::size_t blunt_tips(std::size_t k);
+  std::string budget_hint(const StructureRepairResult& r) const;
   StructureRepairResult finish();
   std::string assign_labels(std::vector<std::int32_t>& labels) const;
 
@@ -645,7 +646,7 @@ std::size_t Repair::trim_stubs(std::size_t k) {
 // fill less than blunt_share of the sphere (the solid angles of its tets
 // there, summed), and every tet of k at them leaves k; a round that leaves
 // k other than one ball (facts) is undone, and the phase stops there.
-void Repair::blunt_tips(std::size_t k) {
+std::size_t Repair::blunt_tips(std::size_t k) {
   constexpr std::size_t kBluntRounds = 4;
   const std::int32_t kk = static_cast<std::int32_t>(k);
   const std::size_t nv = mesh_.points.size();
@@ -688,7 +689,7 @@ void Repair::blunt_tips(std::size_t k) {
     for (const std::int32_t t : take) cause_[t] = RepairCause::SharpTip;
     taken += take.size();
   }
-  if (first == 0) return;
+  if (first == 0) return 0;
   notes_.push_back("structure " + label_text(structures_[k]) + ": " + std::to_string(first) +
                    " sharp surface vertices (the sharpest filled " + volume_text(100 * sharpest) +
                    " % of the sphere by its tets): " + std::to_string(taken) + " tets at them left it in " +
@@ -696,6 +697,17 @@ void Repair::blunt_tips(std::size_t k) {
                    (undone ? "; the next round would have broken it and was undone, " + std::to_string(left) +
                                  " sharp vertices left"
                            : left ? "; " + std::to_string(left) + " sharp vertices left after the last round" : ""));
+  return taken;
+}
+
+// For a repair refused over the budget: the budget that would allow it
+// ("; a budget of S (--max-relabel-share) would let them leave"), or
+// nothing when no budget would (a label moved whole, or another reason).
+std::string Repair::budget_hint(const StructureRepairResult& r) const {
+  double needed = 0;
+  for (const LabelVolumeChange& v : r.volumes) needed = std::max(needed, v.share());
+  if (needed <= opt_.max_share || needed > 1) return {};
+  return "; a budget of " + volume_text(std::ceil(needed * 100) / 100) + " (--max-relabel-share) would let them leave";
 }
 
 StructureRepairResult Repair::run() {
@@ -719,10 +731,17 @@ StructureRepairResult Repair::run() {
       for (std::size_t k = 0; k < ns; ++k) stubs += trim_stubs(k);
     }
   }
+  // Phase 4 on the owners so far; the owners and notes before it are kept
+  // for the repair without the tips.
+  std::size_t tips = 0, notes_untipped = 0;
+  std::vector<std::int32_t> owner_untipped;
   const auto sharp_tips = [&] {
+    tips = 0;
     if (opt_.blunt_share <= 0) return;
+    owner_untipped = owner_;
+    notes_untipped = notes_.size();
     progress("sharp tips of the structures");
-    for (std::size_t k = 0; k < ns; ++k) blunt_tips(k);
+    for (std::size_t k = 0; k < ns; ++k) tips += blunt_tips(k);
   };
   sharp_tips();
   StructureRepairResult r = finish();
@@ -731,14 +750,18 @@ StructureRepairResult Repair::run() {
     // repair of phases 1-3 alone, the stubs kept.
     owner_ = std::move(owner_unstubbed);
     notes_.resize(notes_unstubbed);
-    double needed = 0;
-    for (const LabelVolumeChange& v : r.volumes) needed = std::max(needed, v.share());
-    notes_.push_back("the " + std::to_string(stubs) + " stub tets stay: with them, " + r.refused +
-                     (needed > opt_.max_share && needed <= 1
-                          ? "; a budget of " + volume_text(std::ceil(needed * 100) / 100) +
-                                " (--max-relabel-share) would let them leave"
-                          : std::string()));
+    notes_.push_back("the " + std::to_string(stubs) + " stub tets stay: with them, " + r.refused + budget_hint(r));
     sharp_tips();
+    r = finish();
+  }
+  if (tips > 0 && !r.applied()) {
+    // Likewise the tips: a structure sharp at a few vertices maps worse
+    // than one whose tips were blunted, but it maps; a repair refused for
+    // them would leave the mesh unprepared.
+    owner_ = std::move(owner_untipped);
+    notes_.resize(notes_untipped);
+    notes_.push_back("the " + std::to_string(tips) + " tets at sharp tips stay: with them, " + r.refused +
+                     budget_hint(r));
     r = finish();
   }
   r.before = std::move(before);

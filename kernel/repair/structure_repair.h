@@ -103,7 +103,8 @@ struct StructureRepairOptions {
   /// about half the sphere, so the tets outside a tip are squeezed: on
   /// TetGen and Gmsh brains of the corpus, the tets vsdm map left inverted
   /// sat at a putamen's tips (2.1-5.9 % of the sphere). The budget
-  /// (max_share) counts these tets too. `vsdm prepare --blunt-tips`: 0.1.
+  /// (max_share) counts these tets too; when they would put the repair
+  /// over it, they stay, and a note says so. `vsdm prepare --blunt-tips`: 0.1.
   double blunt_share = 0;
   /// Phase 3's stubs (above): a structure tet held by one face, next to a
   /// tet that left the structure, leaves too. `vsdm prepare --keep-stubs`:

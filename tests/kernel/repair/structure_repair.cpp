@@ -432,11 +432,18 @@ TEST_CASE("phase 4 (blunt_share): a tet glued onto a box by one face leaves it, 
   CHECK(r.notes[0].find("1 sharp surface vertices") != std::string::npos);
 
   // The budget counts these tets: the spike is 1/48 of the box's volume.
+  // Over it, the tip stays and the rest of the repair (here nothing) is
+  // made, and the note names the budget that would take it.
   o.max_share = 1e-3;
   TetMesh tight = m;
-  const StructureRepairResult refused = vsdm::repair_structures(tight, vsdm::MeshTopology::build(tight), {{12}}, o);
-  CHECK_FALSE(refused.applied());
+  const StructureRepairResult kept = vsdm::repair_structures(tight, vsdm::MeshTopology::build(tight), {{12}}, o);
+  INFO(kept.refused);
+  CHECK(kept.applied());
+  CHECK(kept.relabelled.empty());
   CHECK(tight.labels == m.labels);
+  REQUIRE(kept.notes.size() == 1);
+  CHECK(kept.notes[0].find("the 1 tets at sharp tips stay: with them, the repair would relabel") != std::string::npos);
+  CHECK(kept.notes[0].find("a budget of 0.03 (--max-relabel-share) would let them leave") != std::string::npos);
 }
 
 TEST_CASE("phase 3's stubs: a chain of tets from a box to the boundary leaves whole, within the budget",
