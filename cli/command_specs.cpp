@@ -109,7 +109,8 @@ std::vector<CommandSpec> make_specs() {
                                  "vertex, 0 to 1 exclusive (default 0.25)"},
         {"blunt-tips", nullptr, "where a structure's tets fill less than a tenth of the sphere around a surface "
                                 "vertex (a sharp tip), they leave it, in up to 4 rounds, within the budget "
-                                "(default: off; docs/prepare.md)"},
+                                "(the default; docs/prepare.md)"},
+        {"keep-tips", nullptr, "keep the structures' sharp tips as they are (default: --blunt-tips)"},
         {"keep-stubs", nullptr, "keep the stubs a repair leaves: structure tets held by one face next to tets that "
                                 "left the structure (default: they leave too, within the budget; docs/prepare.md)"},
         {"chords", "both|outer|none", "both: the structures' inner and outer chords and the boundary's (default); "

@@ -200,7 +200,8 @@ PrepareJob prepare_job(const Options& o) {
   else po.corners->fraction = o.double_value("corner-fraction", po.corners->fraction, 0.0, 1.0);
   if (po.corners && !(po.corners->fraction > 0 && po.corners->fraction < 1))
     throw UsageError{"--corner-fraction must lie strictly between 0 and 1"};
-  if (o.flag("blunt-tips")) po.repair.blunt_share = ValidationOptions{}.sharp_share;
+  if (o.flag("blunt-tips") && o.flag("keep-tips")) throw UsageError{"--blunt-tips and --keep-tips contradict each other"};
+  po.repair.blunt_share = o.flag("keep-tips") ? 0.0 : ValidationOptions{}.sharp_share;
   po.repair.trim_stubs = !o.flag("keep-stubs");
   job.quiet = o.flag("quiet");
   job.max_ids = static_cast<std::size_t>(o.int_value("max-ids", 20, 0, 1000000));

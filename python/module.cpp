@@ -230,7 +230,7 @@ py::dict prepare_py(py::handle input, py::handle output, py::handle inner, py::h
     args.insert(args.end(), {"--max-ids", std::string(py::str(max_ids))});
   }
   if (quiet) args.push_back("--quiet");
-  if (blunt_tips) args.push_back("--blunt-tips");
+  if (!blunt_tips) args.push_back("--keep-tips");
   if (!corner_cut) args.push_back("--no-corner-cut");
   if (!report.is_none()) args.insert(args.end(), {"--report", path_text(report, "report")});
   const cli::PrepareJob job = cli::prepare_job(cli::Options(args, cli::command_spec("prepare")));  // UsageError: InputError
@@ -404,18 +404,18 @@ exit status 4).)");
 
   m.def("prepare", &prepare_py, py::arg("input"), py::arg("output"), py::kw_only(), py::arg("inner") = py::none(),
         py::arg("max_relabel_share") = py::none(), py::arg("chords") = py::none(), py::arg("max_ids") = py::none(),
-        py::arg("quiet") = false, py::arg("report") = py::none(), py::arg("blunt_tips") = false,
+        py::arg("quiet") = false, py::arg("report") = py::none(), py::arg("blunt_tips") = true,
         py::arg("corner_cut") = true,
         R"(prepare(input, output, *, inner=None, max_relabel_share=None, chords=None, max_ids=None, quiet=False,
-        report=None, blunt_tips=False, corner_cut=True) -> dict
+        report=None, blunt_tips=True, corner_cut=True) -> dict
 
 What `vsdm prepare INPUT OUTPUT` does (docs/prepare.md): a labelled tet mesh
 made elsewhere made mappable by vsdm map, changing as little as it can: the
 vertex order, where a structure touches the boundary at one vertex only the
 corners of its tets there cut off (corner_cut=False: --no-corner-cut; the
 report's 'corners'), each inner structure's surface repaired by relabelling within
-the budget max_relabel_share (default 0.01), with blunt_tips=True the tets
-at a structure's sharp tips taken out of it (--blunt-tips), the chords split (chords:
+the budget max_relabel_share (default 0.01), the tets at a structure's
+sharp tips taken out of it (blunt_tips=False: --keep-tips), the chords split (chords:
 'both', the default, 'outer' or 'none'); OUTPUT written, read back and
 certified, only when mappable. inner: the structures, e.g. [12, 51] or
 [[4, 43]]. Returns its JSON report as a dict (with 'text' the terminal

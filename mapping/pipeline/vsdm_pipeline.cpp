@@ -425,8 +425,8 @@ void Pipeline::correct(const std::string& name, bool with_inner, bool after_v8) 
 // warning of validation): its tets' vertices and their neighbours, against
 // each structure's sharp vertices. On brain_tetgen_q12 and _a2 (TetGen) the
 // tets left are at the tips of putamen 51; a user reading the note knows
-// where to look (vsdm check names them; prepare --blunt-tips takes tets
-// there out of the structure).
+// where to look (vsdm check names them; prepare takes tets there out of the
+// structure unless --keep-tips).
 std::string Pipeline::sharp_near(const std::vector<std::int32_t>& tets) const {
   std::vector<std::uint8_t> near(r_.mapped.points.size(), 0);
   for (const std::int32_t t : tets)
@@ -790,16 +790,18 @@ VsdmResult Pipeline::run() {
                     " of final corrections (" + std::to_string(before_final_) + " -> " +
                     std::to_string(c.zero + c.negative) + "; --final-corrections N allows more)";
     // Tets left at a structure's sharp tips: the repair that can reach them
-    // is prepare's. On brain_tetgen_q12 and _a2 (TetGen) every tet left sat
-    // there, and with --blunt-tips both certify; on the corpus's handles
-    // (whose repair is prepare's budget) it left as many or more, hence
-    // "may help".
+    // is prepare's, which blunts them by default (unless --keep-tips, or
+    // where its rounds or budget stopped it). On brain_tetgen_q12 and _a2
+    // (TetGen) every tet left sat there, and with the tips blunted both
+    // certify; on the corpus's handles (whose repair is prepare's budget) it
+    // left as many or more, hence "may help".
     std::vector<std::int32_t> bad = c.negative_ids;
     bad.insert(bad.end(), c.zero_ids.begin(), c.zero_ids.end());
     const std::string sharp = sharp_near(bad);
     if (!sharp.empty())
       r_.failure += "; they are" + sharp.substr(1) +
-                    ": vsdm prepare --blunt-tips may help (it takes a structure's tets at such tips out of it)";
+                    ": vsdm prepare may help (by default it takes a structure's tets at such tips out of it; its "
+                    "notes name the tips it left)";
     std::size_t oc = r_.chords.total_outer() + r_.chords.no_free_vertex;
     for (const std::size_t n : r_.chords.four_ims_outside) oc += n;
     if (oc > 0)

@@ -340,7 +340,7 @@ TEST_CASE("vsdm map says why a map does not certify, in the text and in the JSON
   CHECK(r.output.find("  why        ") != std::string::npos);
   CHECK(r.output.find(why) != std::string::npos);
   CHECK(r.output.find("vsdm prepare removes them") != std::string::npos);
-  CHECK(r.output.find("--blunt-tips") == std::string::npos);  // no tet left at a sharp tip
+  CHECK(r.output.find("such tips") == std::string::npos);  // no tet left at a sharp tip
   const std::string json = vsdm::read_file(d / "r.json");
   CHECK(json.find("\"certified\": false") != std::string::npos);
   const std::size_t at = json.find("\"why\": \"");

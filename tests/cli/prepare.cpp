@@ -75,7 +75,8 @@ TEST_CASE("prepare repairs order, island and chords, reports each, and check acc
   CHECK(ok.status == 0);
 }
 
-TEST_CASE("prepare --blunt-tips takes a structure's sharp tip out, and check and prepare warn of it", "[cli][prepare]") {
+TEST_CASE("prepare takes a structure's sharp tip out by default, keeps it with --keep-tips, and check warns of it",
+          "[cli][prepare]") {
   // A 2^3 block with one tet glued on by a face (the repair test's spike):
   // a ball, sharp at the tet's far vertex (a Kuhn tet's solid angle there,
   // 1/48 or 1/16 of the sphere).
@@ -90,22 +91,43 @@ TEST_CASE("prepare --blunt-tips takes a structure's sharp tip out, and check and
   INFO(c.output);
   CHECK(c.status == 0);  // a warning, not an error
   CHECK(c.output.find("warning    1 surface vertices of structure 12 where it is sharp") != std::string::npos);
-  const Run plain = run("prepare " + (d / "in.mesh") + " " + (d / "plain.mesh") + " --inner 12 --max-relabel-share 0.1");
-  INFO(plain.output);
-  REQUIRE(plain.status == 0);
-  CHECK(vsdm::read_mesh(d / "plain.mesh").labels[spike] == 12);
-  CHECK(plain.output.find("1 sharp vertices") != std::string::npos);
-  const Run r = run("prepare " + (d / "in.mesh") + " " + (d / "out.mesh") +
-                    " --inner 12 --max-relabel-share 0.1 --blunt-tips --report " + (d / "r.json"));
-  INFO(r.output);
-  REQUIRE(r.status == 0);
-  CHECK(r.output.find("tet " + std::to_string(spike) + " 12 -> 1 (sharp_tip") != std::string::npos);
-  CHECK(r.output.find("1 sharp surface vertices (the sharpest filled") != std::string::npos);  // the repair's note
-  CHECK(r.output.find("sharp vertices (the sharpest,") == std::string::npos);  // none left in the mesh written
-  const std::string json = vsdm::read_file(d / "r.json");
-  CHECK(json.find("\"cause\": \"sharp_tip\"") != std::string::npos);
-  CHECK(json.find("\"blunt_share\": 0.1") != std::string::npos);
-  CHECK(vsdm::read_mesh(d / "out.mesh").labels[spike] == 1);
+
+  const Run kept = run("prepare " + (d / "in.mesh") + " " + (d / "kept.mesh") +
+                       " --inner 12 --max-relabel-share 0.1 --keep-tips --report " + (d / "k.json"));
+  INFO(kept.output);
+  REQUIRE(kept.status == 0);
+  CHECK(vsdm::read_mesh(d / "kept.mesh").labels[spike] == 12);
+  CHECK(kept.output.find("1 sharp vertices") != std::string::npos);  // still in the mesh written
+  CHECK(vsdm::read_file(d / "k.json").find("\"blunt_share\": 0,") != std::string::npos);
+
+  // The default and --blunt-tips, its explicit name, make the same mesh.
+  for (const std::string flag : {"", " --blunt-tips"}) {
+    const Run r = run("prepare " + (d / "in.mesh") + " " + (d / "out.mesh") + " --inner 12 --max-relabel-share 0.1" +
+                      flag + " --report " + (d / "r.json"));
+    INFO(flag << r.output);
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("tet " + std::to_string(spike) + " 12 -> 1 (sharp_tip") != std::string::npos);
+    CHECK(r.output.find("1 sharp surface vertices (the sharpest filled") != std::string::npos);  // the repair's note
+    CHECK(r.output.find("sharp vertices (the sharpest,") == std::string::npos);  // none left in the mesh written
+    const std::string json = vsdm::read_file(d / "r.json");
+    CHECK(json.find("\"cause\": \"sharp_tip\"") != std::string::npos);
+    CHECK(json.find("\"blunt_share\": 0.1") != std::string::npos);
+    CHECK(vsdm::read_mesh(d / "out.mesh").labels[spike] == 1);
+  }
+
+  // Over the budget (the spike is 1/48 of the block): the tip stays, the
+  // mesh is still written, and the note names the budget that would take it.
+  const Run tight = run("prepare " + (d / "in.mesh") + " " + (d / "tight.mesh") + " --inner 12");
+  INFO(tight.output);
+  REQUIRE(tight.status == 0);
+  CHECK(vsdm::read_mesh(d / "tight.mesh").labels[spike] == 12);
+  CHECK(tight.output.find("the 1 tets at sharp tips stay: with them, the repair would relabel") != std::string::npos);
+  CHECK(tight.output.find("a budget of 0.03 (--max-relabel-share) would let them leave") != std::string::npos);
+
+  const Run both = run("prepare " + (d / "in.mesh") + " " + (d / "both.mesh") + " --inner 12 --blunt-tips --keep-tips");
+  CHECK(both.status == 2);
+  CHECK(both.output.find("--blunt-tips and --keep-tips contradict each other") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(d / "both.mesh"));
 }
 
 TEST_CASE("prepare trims the stubs a repair leaves, keeps them with --keep-stubs, and says which", "[cli][prepare]") {
@@ -131,8 +153,10 @@ TEST_CASE("prepare trims the stubs a repair leaves, keeps them with --keep-stubs
   CHECK(json.find("\"trim_stubs\": true") != std::string::npos);
   CHECK(occurrences(json, "\"cause\": \"stub\"") + occurrences(json, "\"cause\": \"outer_contact\"") == chain.size());
 
+  // With --keep-tips too: the chain left hanging is a sharp tip, which the
+  // default's phase 4 would take as well.
   const Run k = run("prepare " + (d / "in.mesh") + " " + (d / "kept.mesh") +
-                    " --inner 12 --max-relabel-share 1 --keep-stubs --report " + (d / "k.json"));
+                    " --inner 12 --max-relabel-share 1 --keep-stubs --keep-tips --report " + (d / "k.json"));
   INFO(k.output);
   REQUIRE(k.status == 0);
   CHECK(k.output.find("stubs") == std::string::npos);
