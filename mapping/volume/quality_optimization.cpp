@@ -478,7 +478,7 @@ class Optimizer {
   // along their target under the passes' exact rules (on target, no fold);
   // the balls it moved measured again. A surface triangle's id for the lift
   // is its place in the surfaces' triangles one after the other.
-  RegionLiftReport lift() {
+  RegionLiftReport lift(std::vector<std::uint8_t>& lifted) {
     std::vector<std::uint8_t> role(m_.points.size(), 0), moved(m_.points.size(), 0);
     for (std::size_t v = 0; v < role.size(); ++v) role[v] = movable_[v] ? (opt_.surface_of[v] < 0 ? 1 : 2) : 0;
     std::vector<std::size_t> base{0};
@@ -512,6 +512,7 @@ class Optimizer {
     for (std::size_t v = 0; v < moved.size(); ++v)
       if (moved[v]) {
         moved_[v] = 1;
+        lifted[v] = 1;
         for (const std::int32_t t : topo_.one_ball(static_cast<std::int32_t>(v))) measure(static_cast<std::size_t>(t));
       }
     return r;
@@ -729,9 +730,27 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
     rep.converged = moves == 0 || (last.tets_below_goal == 0 && last.triangles_below_goal == 0) ||
                     (above_floors && small_gain);
   }
-  if (opt.lift_seeds > 0 && last.tets_below_floor + last.triangles_below_floor > 0) {  // the region lift
-    rep.lift = o.lift();
-    tick(rep.passes, rep.lift.steps, false, true, true);
+  // The region lift, in rounds: each seeds the elements still below the
+  // floors, and the next runs while the last lowered their count or raised
+  // the smallest score (each round keeps the lift's guarantees, so the
+  // rounds do too).
+  if (opt.lift_seeds > 0 && below_floors() > 0) {
+    std::vector<std::uint8_t> lifted(mesh.points.size(), 0);
+    while (rep.lift.rounds < std::max<std::size_t>(opt.lift_rounds, 1) && below_floors() > 0) {
+      const std::size_t below = below_floors();
+      const double smallest = std::min(last.min_tet_score, last.min_triangle_score);
+      const RegionLiftReport round = o.lift(lifted);
+      ++rep.lift.rounds;
+      rep.lift.seeds += round.seeds;
+      rep.lift.kept += round.kept;
+      rep.lift.steps += round.steps;
+      rep.lift.evaluations += round.evaluations;
+      tick(rep.passes, round.steps, false, true, true);
+      if (round.kept == 0 || (below_floors() >= below && !(std::min(last.min_tet_score, last.min_triangle_score) > smallest)))
+        break;
+    }
+    for (std::size_t v = 0; v < lifted.size(); ++v)
+      if (lifted[v]) ++rep.lift.moved, rep.lift.slid += opt.surface_of.size() > v && opt.surface_of[v] >= 0;
   }
   // Polish: where v9 moved, lower the distortion without lowering a capped
   // score, for polish_sweeps sweeps and then while Table 1's figures are

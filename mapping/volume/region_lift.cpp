@@ -449,7 +449,7 @@ std::string lift_note(const RegionLiftReport& r) {
   return "region lift: " + std::to_string(r.kept) + " of " + std::to_string(r.seeds) + " regions kept (" +
          std::to_string(r.moved) + " vertices moved" +
          (r.slid ? ", " + std::to_string(r.slid) + " of them along their target," : "") + " in " +
-         std::to_string(r.steps) + " steps)";
+         std::to_string(r.steps) + " steps" + (r.rounds > 1 ? ", " + std::to_string(r.rounds) + " rounds" : "") + ")";
 }
 
 }  // namespace vsdm

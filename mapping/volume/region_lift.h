@@ -116,6 +116,7 @@ struct RegionLiftReport {
   std::size_t moved = 0;        ///< distinct vertices moved
   std::size_t slid = 0;         ///< of which along their target (movable 2)
   std::size_t evaluations = 0;  ///< tet scores evaluated (the work)
+  std::size_t rounds = 0;       ///< lifts run one after another (v9's rounds; 0 from lift_regions)
 };
 
 /// What the lift needs to slide constrained vertices (movable value 2) along

@@ -159,10 +159,16 @@ TEST_CASE("v9 runs the region lift where its passes leave tets below the floors"
   };
   TetMesh with = c.mapped.mesh, without = c.mapped.mesh;
   const vsdm::QualityOptimizationReport r = vsdm::optimize_quality(with, c.model.mesh, c.topo, surfaces, o);
-  REQUIRE(lifts.size() == 1);
-  CHECK(lifts[0].done);
-  CHECK(lifts[0].moves == r.lift.steps);
-  CHECK(lifts[0].below_floor == r.after.tets_below_floor + r.after.triangles_below_floor);
+  // One progress report per round, each done, their steps the report's.
+  REQUIRE(r.lift.rounds >= 1);
+  REQUIRE(lifts.size() == r.lift.rounds);
+  std::size_t steps = 0;
+  for (const auto& p : lifts) {
+    CHECK(p.done);
+    steps += p.moves;
+  }
+  CHECK(steps == r.lift.steps);
+  CHECK(lifts.back().below_floor == r.after.tets_below_floor + r.after.triangles_below_floor);
   o.lift_seeds = 0;
   const vsdm::QualityOptimizationReport r0 = vsdm::optimize_quality(without, c.model.mesh, c.topo, surfaces, o);
   REQUIRE(r.before.tets_below_floor > 0);
@@ -178,10 +184,66 @@ TEST_CASE("v9 runs the region lift where its passes leave tets below the floors"
   CHECK(vsdm::test::oracle_non_positive(with) == 0);
   CHECK(vsdm::quality_notes(r)[0].find("region lift: ") != std::string::npos);
   // Without the lift nothing moves, and the note says nothing of it.
-  CHECK(lifts.size() == 1);
+  CHECK(lifts.size() == r.lift.rounds);
   CHECK(r0.lift.seeds == 0);
   CHECK(without.points == c.mapped.mesh.points);
   CHECK(vsdm::quality_notes(r0)[0].find("region lift") == std::string::npos);
+}
+
+TEST_CASE("v9's lift rounds: again while a round helps, never lower, never past the cap", "[region_lift]") {
+  // Few seeds per round, so one round cannot reach every element below the
+  // floors: rounds seeded by what is still below must leave no more of them
+  // than one round, and fewer on some ball; each round keeps the lift's
+  // guarantees, checked here against the GMP census and the scores of
+  // tet_quality.h.
+  const vsdm::SphereTarget sphere({0, 0, 0}, 1.0);
+  std::size_t fewer = 0, balls = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, seed);
+    std::vector<vsdm::ConstrainedSurface> surfaces{{&sphere, c.model.boundary}};
+    vsdm::QualityOptimizationOptions o;
+    o.surface_of = c.model.surface_of;
+    o.max_passes = 0;
+    o.polish_sweeps = 0;
+    o.max_polish_sweeps = 0;
+    o.lift_seeds = 2;
+    o.lift_rounds = 1;
+    TetMesh one = c.mapped.mesh, many = c.mapped.mesh;
+    const vsdm::QualityOptimizationReport r1 = vsdm::optimize_quality(one, c.model.mesh, c.topo, surfaces, o);
+    o.lift_rounds = 40;
+    std::size_t reports = 0;
+    o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) { reports += p.lift; };
+    const vsdm::QualityOptimizationReport rn = vsdm::optimize_quality(many, c.model.mesh, c.topo, surfaces, o);
+    if (r1.before.tets_below_floor + r1.before.triangles_below_floor == 0) continue;
+    ++balls;
+    INFO("seed " << seed << ": " << vsdm::lift_note(r1.lift) << " / " << vsdm::lift_note(rn.lift));
+    CHECK(r1.lift.rounds == 1);
+    CHECK(r1.lift.seeds <= 2);
+    CHECK(rn.lift.rounds >= 1);
+    CHECK(rn.lift.rounds <= 40);
+    CHECK(reports == rn.lift.rounds);
+    CHECK(rn.lift.seeds <= 2 * rn.lift.rounds);
+    // The rounds start where one round does: the same first round.
+    CHECK(rn.lift.seeds >= r1.lift.seeds);
+    const std::size_t below1 = r1.after.tets_below_floor + r1.after.triangles_below_floor;
+    const std::size_t belown = rn.after.tets_below_floor + rn.after.triangles_below_floor;
+    CHECK(belown <= below1);
+    fewer += belown < below1;
+    CHECK(rn.after.min_tet_score >= r1.after.min_tet_score);
+    CHECK(vsdm::test::oracle_non_positive(many) == 0);
+    CHECK(vsdm::test::min_tet_score(c.model.mesh, many) == Approx(rn.after.min_tet_score).epsilon(1e-9));
+    // The boundary stays on the sphere; the rest of the moved count is free.
+    for (std::size_t v = 0; v < many.points.size(); ++v)
+      if (c.model.surface_of[v] >= 0) CHECK(std::abs(sphere.distance(many.points[v])) <= 1e-12);
+    std::size_t changed = 0, slid = 0;
+    for (std::size_t v = 0; v < many.points.size(); ++v)
+      if (std::memcmp(&many.points[v], &c.mapped.mesh.points[v], sizeof(Point3)) != 0)
+        ++changed, slid += c.model.surface_of[v] >= 0;
+    CHECK(changed == rn.lift.moved);
+    CHECK(slid == rn.lift.slid);
+  }
+  CHECK(balls >= 4);
+  CHECK(fewer > 0);
 }
 
 TEST_CASE("the region lift refuses sizes that do not match the mesh", "[region_lift]") {
