@@ -18,7 +18,7 @@
 # report exists is not run again (delete OUT/reports/NAME.map.json to redo
 # it). MAP_TIMEOUT (seconds, default 1800) kills a map that runs longer; the
 # table then says so. PREPARE_ARGS (words, default none) go to every
-# prepare, e.g. PREPARE_ARGS=--blunt-tips. VSDM as for build_corpus.sh.
+# prepare, e.g. PREPARE_ARGS=--keep-tips. VSDM as for build_corpus.sh.
 set -uo pipefail
 
 [ "$#" -ge 1 ] || { echo "usage: bash bench/corpus/run_corpus.sh OUT [NAME...]" >&2; exit 2; }

@@ -266,3 +266,14 @@ def test_prepare_releases_the_gil(tmp_path):
     th.join()
     assert result["r"]["exit_code"] == 0
     assert result["seconds"] > 0.3 and longest < result["seconds"] / 3
+
+
+def test_blunt_tips_is_the_tools_default_and_false_is_keep_tips(prepared, tmp_path):
+    d, _, r = prepared
+    assert r["options"]["blunt_share"] == 0.1  # on unless asked
+    kept = vsdm.prepare(d / "in.mesh", tmp_path / "kept.mesh", inner=[12, 51], max_relabel_share=0.5, quiet=True,
+                        blunt_tips=False)
+    assert kept["options"]["blunt_share"] == 0
+    run_tool("prepare", d / "in.mesh", tmp_path / "cli.mesh", "--inner", 12, "--inner", 51,
+             "--max-relabel-share", 0.5, "--keep-tips")
+    assert (tmp_path / "cli.mesh").read_bytes() == (tmp_path / "kept.mesh").read_bytes()
