@@ -136,8 +136,9 @@ struct QualityOptimizationOptions {
   /// The lift again, seeded by the elements still below the floors, while a
   /// round lowers their count or raises the smallest score, up to this many
   /// rounds in all. On a TetGen brain (1.7M tets) the passes left 90
-  /// elements below the floors; 4 rounds left 63, 45, 34, 18 (and every tet
-  /// above 1/100 of its volume share), where one round of 64 seeds left 68.
+  /// elements below the floors; the rounds left 63, 45, 34, 18, 15 (and
+  /// every tet above 1/100 of its volume share; the sixth kept nothing),
+  /// where one round of 64 seeds left 68.
   std::size_t lift_rounds = 8;
   std::size_t max_visits = 2000000;  ///< vertex visits in all (the work budget)
   double on_target_tolerance = 1e-12;  ///< times target.size()
