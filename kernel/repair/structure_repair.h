@@ -104,7 +104,8 @@ struct StructureRepairOptions {
   /// TetGen and Gmsh brains of the corpus, the tets vsdm map left inverted
   /// sat at a putamen's tips (2.1-5.9 % of the sphere). The budget
   /// (max_share) counts these tets too; when they would put the repair
-  /// over it, they stay, and a note says so. `vsdm prepare --blunt-tips`: 0.1.
+  /// over it, they stay, and a note says so. `vsdm prepare`: 0.1 unless
+  /// --keep-tips (0 here, so that a caller of the library asks for it).
   double blunt_share = 0;
   /// Phase 3's stubs (above): a structure tet held by one face, next to a
   /// tet that left the structure, leaves too. `vsdm prepare --keep-stubs`:
