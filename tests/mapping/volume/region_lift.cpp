@@ -44,6 +44,17 @@ TetMesh octahedron(const Point3& centre) {
   return m;
 }
 
+// v9 on a crushed ball with no pass and no polish: what moves, the lift
+// moves.
+vsdm::QualityOptimizationOptions lift_only(const vsdm::test::Crushed& c) {
+  vsdm::QualityOptimizationOptions o;
+  o.surface_of = c.model.surface_of;
+  o.max_passes = 0;
+  o.polish_sweeps = 0;
+  o.max_polish_sweeps = 0;
+  return o;
+}
+
 }  // namespace
 
 TEST_CASE("the region lift raises an octahedron's crushed tet to the hand-computed floor", "[region_lift]") {
@@ -148,11 +159,7 @@ TEST_CASE("v9 runs the region lift where its passes leave tets below the floors"
   const vsdm::SphereTarget sphere({0, 0, 0}, 1.0);
   vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, 7);
   std::vector<vsdm::ConstrainedSurface> surfaces{{&sphere, c.model.boundary}};
-  vsdm::QualityOptimizationOptions o;
-  o.surface_of = c.model.surface_of;
-  o.max_passes = 0;  // no pass: what moves, the lift moves
-  o.polish_sweeps = 0;
-  o.max_polish_sweeps = 0;
+  vsdm::QualityOptimizationOptions o = lift_only(c);
   std::vector<vsdm::QualityOptimizationOptions::Progress> lifts;  // the lift's progress reports
   o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
     if (p.lift) lifts.push_back(p);
@@ -201,11 +208,7 @@ TEST_CASE("v9's lift rounds: again while a round helps, never lower, never past 
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     vsdm::test::Crushed c = vsdm::test::crushed_ball(sphere, 5, seed);
     std::vector<vsdm::ConstrainedSurface> surfaces{{&sphere, c.model.boundary}};
-    vsdm::QualityOptimizationOptions o;
-    o.surface_of = c.model.surface_of;
-    o.max_passes = 0;
-    o.polish_sweeps = 0;
-    o.max_polish_sweeps = 0;
+    vsdm::QualityOptimizationOptions o = lift_only(c);
     o.lift_seeds = 2;
     o.lift_rounds = 1;
     TetMesh one = c.mapped.mesh, many = c.mapped.mesh;
