@@ -732,8 +732,10 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
   }
   // The region lift, in rounds: each seeds the elements still below the
   // floors, and the next runs while the last lowered their count or raised
-  // the smallest score (each round keeps the lift's guarantees, so the
-  // rounds do too).
+  // the smallest score by min_gain or more, as the passes (each round keeps
+  // the lift's guarantees, so the rounds do too). On a 1M-tet Mesh_3 head
+  // with 4905 elements below the floors, rounds 5-8 lowered the count by
+  // 0.1-0.3 % each, 1.1 s a round.
   if (opt.lift_seeds > 0 && below_floors() > 0) {
     std::vector<std::uint8_t> lifted(mesh.points.size(), 0);
     while (rep.lift.rounds < std::max<std::size_t>(opt.lift_rounds, 1) && below_floors() > 0) {
@@ -746,8 +748,10 @@ QualityOptimizationReport optimize_quality(TetMesh& mesh, const TetMesh& model, 
       rep.lift.steps += round.steps;
       rep.lift.evaluations += round.evaluations;
       tick(rep.passes, round.steps, false, true, true);
-      if (round.kept == 0 || (below_floors() >= below && !(std::min(last.min_tet_score, last.min_triangle_score) > smallest)))
-        break;
+      const double now = std::min(last.min_tet_score, last.min_triangle_score);
+      const bool fewer = static_cast<double>(below_floors()) < static_cast<double>(below) * (1 - opt.min_gain);
+      const bool higher = smallest > 0 ? now >= smallest * (1 + opt.min_gain) : now > smallest;
+      if (round.kept == 0 || !(fewer || higher)) break;
     }
     for (std::size_t v = 0; v < lifted.size(); ++v)
       if (lifted[v]) ++rep.lift.moved, rep.lift.slid += opt.surface_of.size() > v && opt.surface_of[v] >= 0;

@@ -134,8 +134,8 @@ struct QualityOptimizationOptions {
   /// 30 passes.
   std::size_t lift_seeds = 1024;
   /// The lift again, seeded by the elements still below the floors, while a
-  /// round lowers their count or raises the smallest score, up to this many
-  /// rounds in all. On a TetGen brain (1.7M tets) the passes left 90
+  /// round lowers their count or raises the smallest score by min_gain or
+  /// more, up to this many rounds in all. On a TetGen brain (1.7M tets) the passes left 90
   /// elements below the floors; the rounds left 63, 45, 34, 18, 15 (and
   /// every tet above 1/100 of its volume share; the sixth kept nothing),
   /// where one round of 64 seeds left 68.
