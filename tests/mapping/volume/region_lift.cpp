@@ -214,8 +214,10 @@ TEST_CASE("v9's lift rounds: again while a round helps, never lower, never past 
     TetMesh one = c.mapped.mesh, many = c.mapped.mesh;
     const vsdm::QualityOptimizationReport r1 = vsdm::optimize_quality(one, c.model.mesh, c.topo, surfaces, o);
     o.lift_rounds = 40;
-    std::size_t reports = 0;
-    o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) { reports += p.lift; };
+    std::vector<vsdm::QualityOptimizationOptions::Progress> rounds;  // one report per round
+    o.progress = [&](const vsdm::QualityOptimizationOptions::Progress& p) {
+      if (p.lift) rounds.push_back(p);
+    };
     const vsdm::QualityOptimizationReport rn = vsdm::optimize_quality(many, c.model.mesh, c.topo, surfaces, o);
     if (r1.before.tets_below_floor + r1.before.triangles_below_floor == 0) continue;
     ++balls;
@@ -224,7 +226,7 @@ TEST_CASE("v9's lift rounds: again while a round helps, never lower, never past 
     CHECK(r1.lift.seeds <= 2);
     CHECK(rn.lift.rounds >= 1);
     CHECK(rn.lift.rounds <= 40);
-    CHECK(reports == rn.lift.rounds);
+    CHECK(rounds.size() == rn.lift.rounds);
     CHECK(rn.lift.seeds <= 2 * rn.lift.rounds);
     // The rounds start where one round does: the same first round.
     CHECK(rn.lift.seeds >= r1.lift.seeds);
@@ -244,6 +246,25 @@ TEST_CASE("v9's lift rounds: again while a round helps, never lower, never past 
         ++changed, slid += c.model.surface_of[v] >= 0;
     CHECK(changed == rn.lift.moved);
     CHECK(slid == rn.lift.slid);
+    // The stop rule, from the rounds' progress reports: a round runs after
+    // one that lowered the count below the floors, or raised the smallest
+    // score, by min_gain (the passes' 1 %); the last did neither, kept
+    // nothing (no step), left nothing below, or was the last allowed.
+    std::vector<std::pair<std::size_t, double>> state{
+        {rn.before.tets_below_floor + rn.before.triangles_below_floor,
+         std::min(rn.before.min_tet_score, rn.before.min_triangle_score)}};
+    for (const auto& p : rounds) state.emplace_back(p.below_floor, p.min_score);
+    REQUIRE(state.size() == rn.lift.rounds + 1);
+    const double g = o.min_gain;
+    for (std::size_t i = 1; i < state.size(); ++i) {
+      const auto [b0, s0] = state[i - 1];
+      const auto [b1, s1] = state[i];
+      const bool gained = static_cast<double>(b1) < static_cast<double>(b0) * (1 - g) ||
+                          (s0 > 0 ? s1 >= s0 * (1 + g) : s1 > s0);
+      const bool stopped = !gained || rounds[i - 1].moves == 0 || b1 == 0 || i == o.lift_rounds;
+      INFO("round " << i << ": " << b0 << " -> " << b1 << " below, smallest " << s0 << " -> " << s1);
+      CHECK(stopped == (i + 1 == state.size()));
+    }
   }
   CHECK(balls >= 4);
   CHECK(fewer > 0);
