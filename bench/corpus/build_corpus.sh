@@ -171,6 +171,27 @@ if wanted headhull_tetgen || wanted headhull_gmsh; then surfaces "$out/work/head
 tg headhull_tetgen headhull_surf 2 pqAQ
 gm headhull_gmsh headhull_surf 2 5
 
+# --- The HuBMAP kidney (kidney_image.py): another source and another organ,
+# nine inner structures (the renal pyramids, labels 11-19) in a kidney with
+# a deep dent at the hilum. Voxels of 0.5 mm from the glTF surfaces, then
+# Mesh_3 at 2 mm, and TetGen and Gmsh from that mesh's surfaces.
+kidney_labels=11,12,13,14,15,16,17,18,19
+if wanted kidney_m3 || wanted kidney_tetgen || wanted kidney_gmsh; then
+  step "$out/work/kidney.inr.gz" kidney-image "$py" "$here/kidney_image.py" "$data/VH_M_Kidney_L.glb" \
+    "$out/work/kidney.inr.gz"
+  kidney_inner=()
+  for l in ${kidney_labels//,/ }; do kidney_inner+=(--inner "$l"); done
+  step "$out/work/kidney_m3.mesh" kidney_m3 "$vsdm" mesh-image "$out/work/kidney.inr.gz" "$out/work/kidney_m3.mesh" \
+    "${kidney_inner[@]}" --size 2 --chords none
+  if wanted kidney_m3; then
+    ln -sf ../work/kidney_m3.mesh "$out/meshes/kidney_m3.mesh"
+    add kidney_m3 "Mesh_3" meshes/kidney_m3.mesh "$kidney_labels"
+  fi
+  surfaces "$out/work/kidney_m3.mesh" kidney_surf "$kidney_labels"
+fi
+tg kidney_tetgen kidney_surf "$kidney_labels" pqAQ
+gm kidney_gmsh kidney_surf "$kidney_labels" 3
+
 # --- Hand-made defects (defects.py): tets relabelled into structure 12 of a
 # valid Mesh_3 mesh: a one-tet island, a pinch at a vertex and at an edge, a
 # chain to the outer boundary, a handle. prepare must repair each or refuse.
