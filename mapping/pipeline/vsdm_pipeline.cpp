@@ -793,15 +793,17 @@ VsdmResult Pipeline::run() {
     // is prepare's, which blunts them by default (unless --keep-tips, or
     // where its rounds or budget stopped it). On brain_tetgen_q12 and _a2
     // (TetGen) every tet left sat there, and with the tips blunted both
-    // certify; on the corpus's handles (whose repair is prepare's budget) it
-    // left as many or more, hence "may help".
+    // certify; on the corpus's handles it left as many or more, hence "may
+    // help": there the tips are on the spikes that prepare's cut leaves
+    // (its stubs), and the budget that takes them is in prepare's notes.
     std::vector<std::int32_t> bad = c.negative_ids;
     bad.insert(bad.end(), c.zero_ids.begin(), c.zero_ids.end());
     const std::string sharp = sharp_near(bad);
     if (!sharp.empty())
       r_.failure += "; they are" + sharp.substr(1) +
-                    ": vsdm prepare may help (by default it takes a structure's tets at such tips out of it; its "
-                    "notes name the tips it left)";
+                    ": vsdm prepare may help (by default it takes a structure's tets at such tips out of it, and "
+                    "the spikes its cuts leave, within its budget; its notes name what it left and the "
+                    "--max-relabel-share that would take it)";
     std::size_t oc = r_.chords.total_outer() + r_.chords.no_free_vertex;
     for (const std::size_t n : r_.chords.four_ims_outside) oc += n;
     if (oc > 0)
