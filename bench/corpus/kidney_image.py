@@ -33,7 +33,13 @@ COMPONENT = {5121: np.uint8, 5123: np.uint16, 5125: np.uint32, 5126: np.float32}
 
 def read_glb(path):
     """{mesh name: (points (n, 3) float64 in metres, triangles (m, 3))}."""
-    data = open(path, "rb").read()
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        sys.exit(f"kidney_image: {path}: cannot read: {e.strerror}")
+    if len(data) < 12:
+        sys.exit(f"kidney_image: {path}: not a binary glTF 2.0 file (only {len(data)} bytes)")
     magic, version, length = struct.unpack("<4sII", data[:12])
     if magic != b"glTF" or version != 2 or length != len(data):
         sys.exit(f"kidney_image: {path}: not a binary glTF 2.0 file of {len(data)} bytes")
