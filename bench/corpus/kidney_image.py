@@ -1,16 +1,25 @@
-"""A labelled image of the HuBMAP CCF left kidney (VH_M_Kidney_L.glb): the
-capsule's inside gets label 1 and each renal pyramid a..i label 11..19
-(where it lies inside the capsule), voxels of SIZE mm (default 0.5).
+"""A labelled image of the HuBMAP CCF left kidney (VH_M_Kidney_L.glb): what
+the capsule wraps gets label 1 and each renal pyramid a..i label 11..19
+(inside the kidney, at least MARGIN voxels from its outside and from the
+pyramids before it), voxels of SIZE mm (default 0.5).
 
-    /usr/bin/python3 kidney_image.py KIDNEY.glb OUT.inr.gz [--size MM] [--pad VOXELS] [--pyramids abc...]
+    /usr/bin/python3 kidney_image.py KIDNEY.glb OUT.inr.gz [--size MM] [--pad VOXELS]
+                                     [--pyramids abc...] [--margin VOXELS]
 
 The surfaces are open as shipped (the capsule has 36 boundary edges, each
 pyramid a small hole; ../shared/data/SOURCES.md), so inside is decided by
-rays rather than by a closed surface: along each axis, a voxel is inside a
-surface when the ray from it crosses the surface an odd number of times;
-a grid line whose crossings are odd in number passed through a hole and
-does not vote. A voxel is inside when more of the voting axes say so than
-not. A hole smaller than the voxels is then closed, and a pinhole changes a
+rays rather than by a closed surface. Along each axis, the grid line
+through a voxel's centre crosses the surface some number of times; a line
+whose crossings are odd in number passed through a hole and does not vote.
+- A pyramid: a voxel is inside when an odd number of crossings lie before
+  it on the line (parity), and inside the pyramid when more of the voting
+  axes say so than not.
+- The capsule is a membrane, two sheets, so that most lines cross it four
+  times and parity gives the membrane: a voxel is in the kidney when it lies
+  between its line's first and last crossing on at least two axes of three
+  (a line through the hilum's dent spans it, the others do not); then the
+  cavities are filled and the largest piece is kept.
+A hole smaller than the voxels is then closed, and a pinhole changes a
 voxel only where two axes pass through holes.
 
 The glTF reader takes what the file has: one triangle list per mesh (mode
