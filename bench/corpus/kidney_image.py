@@ -116,8 +116,10 @@ def crossings(tri_pts, axis, origin, size, shape):
         d = (pu[1] - pu[0]) * (pv[2] - pv[0]) - (pu[2] - pu[0]) * (pv[1] - pv[0])
         if d == 0:
             continue  # seen edge on: the neighbours' crossings stand for it
-        # Barycentric coordinates; a centre on an edge counts for one side
-        # only (half-open), so a line through a shared edge crosses once.
+        # Barycentric coordinates, half-open (l0 > 0, l1 >= 0, l2 >= 0). A
+        # line exactly through a shared edge or vertex (rare in binary64)
+        # may count zero or two crossings there: its parity is then wrong on
+        # that axis alone, and the other two axes outvote it.
         l1 = ((gu - pu[0]) * (pv[2] - pv[0]) - (pu[2] - pu[0]) * (gv - pv[0])) / d
         l2 = ((pu[1] - pu[0]) * (gv - pv[0]) - (gu - pu[0]) * (pv[1] - pv[0])) / d
         l0 = 1 - l1 - l2
