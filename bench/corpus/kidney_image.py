@@ -170,6 +170,14 @@ def inside_votes(points, tris, origin, size, shape, span=False):
     return yes, no
 
 
+def largest_piece(mask):
+    """The largest face-connected piece of mask, and how many pieces it had."""
+    parts, pieces = ndimage.label(mask)
+    if pieces > 1:
+        mask = parts == 1 + int(np.argmax(np.bincount(parts.ravel())[1:]))
+    return mask, pieces
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("glb")
@@ -180,6 +188,12 @@ def main():
     ap.add_argument("--margin", type=int, default=2,
                     help="voxels of kidney kept between a pyramid and the outside, and between two pyramids (default 2)")
     a = ap.parse_args()
+    if not a.size > 0:
+        sys.exit(f"kidney_image: --size must be positive (got {a.size})")
+    if a.pad < 0 or a.margin < 0:
+        sys.exit(f"kidney_image: --pad and --margin must be 0 or more (got {a.pad} and {a.margin})")
+    if not a.pyramids or any(c not in "abcdefghi" for c in a.pyramids) or len(set(a.pyramids)) != len(a.pyramids):
+        sys.exit(f"kidney_image: --pyramids takes letters a to i, each at most once (got '{a.pyramids}')")
     meshes = read_glb(a.glb)
     capsule = "VH_M_kidney_capsule_L"
     if capsule not in meshes:
@@ -198,11 +212,7 @@ def main():
     # must agree (a line through the hilum's dent spans it, the others not).
     yes, no = inside_votes(pts, tris, origin, a.size, shape, span=True)
     kidney = yes >= 2
-    kidney = ndimage.binary_fill_holes(kidney)
-    parts, n = ndimage.label(kidney)
-    if n > 1:
-        sizes = np.bincount(parts.ravel())[1:]
-        kidney = parts == 1 + int(np.argmax(sizes))
+    kidney, n = largest_piece(ndimage.binary_fill_holes(kidney))
     labels = kidney.astype(np.uint8)
     print(f"kidney_image: kidney {int(kidney.sum())} voxels ({kidney.sum() * ml:.1f} mL; {n} pieces, the largest kept)")
     # Each pyramid inside the kidney, at least `margin` voxels from its
@@ -211,7 +221,7 @@ def main():
     # left to vsdm prepare).
     cross = ndimage.generate_binary_structure(3, 1)
     core = ndimage.binary_erosion(kidney, cross, iterations=a.margin) if a.margin > 0 else kidney
-    taken = np.zeros(shape, bool)
+    near = np.zeros(shape, bool)  # within margin voxels of an earlier pyramid
     for k, letter in enumerate(a.pyramids):
         name = f"VH_M_renal_pyramid_L_{letter}"
         if name not in meshes:
@@ -219,17 +229,16 @@ def main():
         p, t = meshes[name]
         y, n = inside_votes(p * 1000.0, t, origin, a.size, shape)
         inside = y > n
-        near = ndimage.binary_dilation(taken, cross, iterations=a.margin) if a.margin > 0 and taken.any() else taken.copy()
-        mask = inside & core & ~near
-        parts, pieces = ndimage.label(mask)
-        if pieces > 1:
-            sizes = np.bincount(parts.ravel())[1:]
-            mask = parts == 1 + int(np.argmax(sizes))
+        mask, pieces = largest_piece(inside & core & ~near)
+        if not mask.any():
+            sys.exit(f"kidney_image: pyramid {letter}: no voxel left inside the kidney, {a.margin} voxels from its "
+                     "outside and from the other pyramids (a smaller --margin or a smaller --size may leave some)")
         labels[mask] = 11 + k
-        taken |= mask
         print(f"kidney_image: pyramid {letter} -> label {11 + k}: {int(mask.sum())} voxels ({mask.sum() * ml:.2f} mL); "
               f"left out {int((inside & ~core).sum())} near or outside the kidney's surface, "
               f"{int((inside & core & near).sum())} near an earlier pyramid, {max(pieces - 1, 0)} small pieces")
+        # Dilation distributes over union: the earlier pyramids' margin grows by this one's.
+        near |= ndimage.binary_dilation(mask, cross, iterations=a.margin) if a.margin > 0 else mask
     # INRIMAGE voxels are [z, y, x].
     write_inr(a.out, np.transpose(labels, (2, 1, 0)), (a.size, a.size, a.size))
     print(f"kidney_image: wrote {a.out}")
