@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "kernel/exact/orientation.h"
+#include "kernel/parallel/thread_pool.h"
 
 namespace vsdm {
 namespace {
@@ -64,46 +65,114 @@ class Region {
   Region(std::vector<Element>&& el, double lambda) : el_(std::move(el)), lambda_(lambda) {}
   std::size_t size() const { return el_.size(); }
 
+  // From here on, energy() runs its elements in chunks on `pool` (the
+  // global untangler): one result per element, combined in element order
+  // per variable and in chunk order for the sum, so the bits depend on
+  // neither the thread count nor the pool. `variables`: the size of x.
+  void use_pool(ThreadPool* pool, std::size_t variables) {
+    pool_ = pool;
+    start_.assign(variables + 1, 0);
+    for (const Element& t : el_)
+      for (int c = 0; c < 4; ++c)
+        if (t.var[c] >= 0) ++start_[t.var[c] + 1];
+    for (std::size_t v = 0; v < variables; ++v) start_[v + 1] += start_[v];
+    corners_.assign(start_.back(), 0);
+    std::vector<std::uint32_t> at(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < el_.size(); ++i)
+      for (int c = 0; c < 4; ++c)
+        if (el_[i].var[c] >= 0) corners_[at[el_[i].var[c]]++] = static_cast<std::uint32_t>(4 * i + c);
+    gd_.assign(el_.size(), Mat3{});
+    term_.assign(el_.size(), 0.0);
+    det_.assign(el_.size(), 0.0);
+  }
+
   // The energy at x (and its gradient, when g is not null), and the
   // smallest det J.
   double energy(const std::vector<Point3>& x, double eps, std::vector<Point3>* g, double& detmin) const {
+    if (pool_) return energy_chunked(x, eps, g, detmin);
     if (g) std::fill(g->begin(), g->end(), Point3{0, 0, 0});
     detmin = INFINITY;
     double e = 0;
+    Mat3 gd;
     for (const Element& t : el_) {
-      Point3 p[4];
-      for (int i = 0; i < 4; ++i) p[i] = t.var[i] >= 0 ? x[t.var[i]] : t.pos[i];
-      const Mat3 d = edges(p[0], p[1], p[2], p[3]);
-      Mat3 j{};
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-          j[3 * r + c] = d[3 * r] * t.rinv[c] + d[3 * r + 1] * t.rinv[3 + c] + d[3 * r + 2] * t.rinv[6 + c];
-      const double det = det3(j);
+      double det = 0;
+      e += term(t, x, eps, g ? &gd : nullptr, det);
       detmin = std::min(detmin, det);
-      double frob = 0;
-      for (double v : j) frob += v * v;
-      const double ch = chi(det, eps), ch23 = std::cbrt(ch * ch);
-      e += frob / ch23 + lambda_ * (det * det + 1) / ch;
       if (!g) continue;
-      const double dchi = 0.5 * (1 + det / std::sqrt(eps * eps + det * det));
-      const double ddet = -(2.0 / 3.0) * frob / (ch23 * ch) * dchi + lambda_ * (2 * det / ch - (det * det + 1) * dchi / (ch * ch));
-      const Mat3 cof = cofactor(j);
-      Mat3 gj;
-      for (int k = 0; k < 9; ++k) gj[k] = 2 * j[k] / ch23 + ddet * cof[k];
-      // dE/dD = dE/dJ Rinv^T; column k of it is the gradient of corner k+1.
       for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k) {
-          const double gd = gj[3 * r] * t.rinv[3 * k] + gj[3 * r + 1] * t.rinv[3 * k + 1] + gj[3 * r + 2] * t.rinv[3 * k + 2];
-          if (t.var[k + 1] >= 0) (*g)[t.var[k + 1]][r] += gd;
-          if (t.var[0] >= 0) (*g)[t.var[0]][r] -= gd;
+          if (t.var[k + 1] >= 0) (*g)[t.var[k + 1]][r] += gd[3 * r + k];
+          if (t.var[0] >= 0) (*g)[t.var[0]][r] -= gd[3 * r + k];
         }
     }
     return std::isfinite(e) ? e : INFINITY;
   }
 
  private:
+  // One element's energy and det J; with gd, dE/dD: entry (r, k) is
+  // coordinate r of corner k+1's gradient (corner 0's is minus their sum).
+  double term(const Element& t, const std::vector<Point3>& x, double eps, Mat3* gd, double& det) const {
+    Point3 p[4];
+    for (int i = 0; i < 4; ++i) p[i] = t.var[i] >= 0 ? x[t.var[i]] : t.pos[i];
+    const Mat3 d = edges(p[0], p[1], p[2], p[3]);
+    Mat3 j{};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        j[3 * r + c] = d[3 * r] * t.rinv[c] + d[3 * r + 1] * t.rinv[3 + c] + d[3 * r + 2] * t.rinv[6 + c];
+    det = det3(j);
+    double frob = 0;
+    for (double v : j) frob += v * v;
+    const double ch = chi(det, eps), ch23 = std::cbrt(ch * ch);
+    const double e = frob / ch23 + lambda_ * (det * det + 1) / ch;
+    if (!gd) return e;
+    const double dchi = 0.5 * (1 + det / std::sqrt(eps * eps + det * det));
+    const double ddet = -(2.0 / 3.0) * frob / (ch23 * ch) * dchi + lambda_ * (2 * det / ch - (det * det + 1) * dchi / (ch * ch));
+    const Mat3 cof = cofactor(j);
+    Mat3 gj;
+    for (int k = 0; k < 9; ++k) gj[k] = 2 * j[k] / ch23 + ddet * cof[k];
+    // dE/dD = dE/dJ Rinv^T; column k of it is the gradient of corner k+1.
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k)
+        (*gd)[3 * r + k] = gj[3 * r] * t.rinv[3 * k] + gj[3 * r + 1] * t.rinv[3 * k + 1] + gj[3 * r + 2] * t.rinv[3 * k + 2];
+    return e;
+  }
+
+  double energy_chunked(const std::vector<Point3>& x, double eps, std::vector<Point3>* g, double& detmin) const {
+    constexpr std::size_t kGrain = 4096;
+    pool_->for_chunks(el_.size(), kGrain, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) term_[i] = term(el_[i], x, eps, g ? &gd_[i] : nullptr, det_[i]);
+    });
+    double sum = 0;
+    detmin = INFINITY;
+    for (std::size_t i = 0; i < el_.size(); ++i) {
+      sum += term_[i];
+      detmin = std::min(detmin, det_[i]);
+    }
+    if (g)
+      pool_->for_chunks(g->size(), kGrain, [&](std::size_t b, std::size_t e) {
+        for (std::size_t v = b; v < e; ++v) {
+          Point3 acc{0, 0, 0};
+          for (std::uint32_t q = start_[v]; q < start_[v + 1]; ++q) {
+            const Mat3& m = gd_[corners_[q] / 4];
+            const unsigned c = corners_[q] % 4;
+            for (int r = 0; r < 3; ++r)
+              if (c > 0) acc[r] += m[3 * r + c - 1];
+              else acc[r] -= m[3 * r] + m[3 * r + 1] + m[3 * r + 2];
+          }
+          (*g)[v] = acc;
+        }
+      });
+    return std::isfinite(sum) ? sum : INFINITY;
+  }
+
   std::vector<Element> el_;
   double lambda_;
+  // The chunked evaluation (use_pool): corners of each variable in
+  // element order (CSR), and one result per element.
+  ThreadPool* pool_ = nullptr;
+  std::vector<std::uint32_t> start_, corners_;
+  mutable std::vector<Mat3> gd_;
+  mutable std::vector<double> term_, det_;
 };
 
 double dot(const std::vector<Point3>& a, const std::vector<Point3>& b) {
@@ -139,6 +208,88 @@ class Breaker {
   }
 
   bool movable(std::int32_t v) const { return role_[v] != JamRole::Fixed; }
+
+  // untangle_free_vertices: every movable vertex at once, each tet aiming
+  // at its reference's shape; kept when the mesh's exact count falls.
+  void untangle(const TetMesh& reference, unsigned threads, UntangleReport& out,
+                const std::function<void(const UntangleProgress&)>& progress) {
+    out.before = out.after = bad_count_;
+    std::vector<std::int32_t> region;
+    for (std::size_t v = 0; v < mesh_.points.size(); ++v)
+      if (movable(static_cast<std::int32_t>(v))) {
+        local_[v] = static_cast<std::int32_t>(region.size());
+        region.push_back(static_cast<std::int32_t>(v));
+      }
+    out.free_vertices = region.size();
+    std::vector<Element> el;
+    double edge = 0;
+    std::size_t nedge = 0;
+    for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+      const Tet& k = mesh_.tets[t];
+      Element e;
+      bool any = false;
+      for (int c = 0; c < 4; ++c) {
+        e.var[c] = local_[k[c]];
+        e.pos[c] = mesh_.points[k[c]];
+        any |= e.var[c] >= 0;
+      }
+      if (!any) continue;
+      const Tet& r = reference.tets[t];
+      if (!inverse(edges(reference.points[r[0]], reference.points[r[1]], reference.points[r[2]], reference.points[r[3]]),
+                   e.rinv))
+        throw std::invalid_argument("untangle_free_vertices: reference tet " + std::to_string(t) + " is flat");
+      el.push_back(e);
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b) {
+          const Point3 &p = mesh_.points[k[a]], &q = mesh_.points[k[b]];
+          edge += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+          ++nedge;
+        }
+    }
+    out.elements = el.size();
+    if (region.empty() || bad_count_ == 0) {
+      for (const std::int32_t v : region) local_[v] = -1;
+      return;
+    }
+    Region energy(std::move(el), opt_.lambda);
+    ThreadPool pool(threads);
+    energy.use_pool(&pool, region.size());
+    work_ += 2 * out.elements;  // the set-up
+    std::vector<Point3> x(region.size());
+    for (std::size_t i = 0; i < region.size(); ++i) x[i] = mesh_.points[region[i]];
+    const std::vector<Point3> x0 = x;
+    const std::vector<std::uint8_t> frozen(region.size(), 0);
+    beat_ = [&] {
+      if (progress) progress({outer_done_, detmin_, work_, meter_.cap()});
+    };
+    minimise(region, energy, frozen, x, 0.5 * edge / static_cast<double>(std::max<std::size_t>(1, nedge)));
+    beat_ = {};
+    out.outer_iterations = outer_done_;
+    out.detmin = detmin_;
+    out.stop = meter_.stop();
+    bool finite = true;
+    for (const Point3& p : x)
+      for (double c : p) finite &= std::isfinite(c);
+    if (finite) {
+      std::vector<std::uint8_t> now(bad_.size());
+      std::size_t after = 0;
+      for (std::size_t i = 0; i < region.size(); ++i) mesh_.points[region[i]] = x[i];
+      for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+        now[t] = tet_orientation(mesh_, t) != Sign::Positive;
+        after += now[t];
+      }
+      work_ += mesh_.tets.size();
+      if (after < bad_count_) {
+        bad_.swap(now);
+        bad_count_ = after;
+        out.kept = true;
+      } else {
+        for (std::size_t i = 0; i < region.size(); ++i) mesh_.points[region[i]] = x0[i];
+      }
+    }
+    out.after = bad_count_;
+    for (const std::int32_t v : region) local_[v] = -1;
+  }
 
   std::size_t unreachable() const {
     std::size_t n = 0;
@@ -424,7 +575,8 @@ class Breaker {
     double eps = std::clamp(0.1 * -detmin, 1e-4, 1.0);
     std::vector<Point3> g(n), gn(n), xn(n), d(n);
     for (std::size_t outer = 0; outer < opt_.outer_iterations; ++outer) {
-      if (meter_.spent(work_, bad_count_) || work_ >= stop_at) return;
+      if (meter_.spent(work_, bad_count_, beat_) || work_ >= stop_at) return;
+      ++outer_done_;
       const double e_before = energy.energy(x, eps, &g, detmin);
       double e = e_before;
       work_ += cost;
@@ -499,9 +651,10 @@ class Breaker {
         g.swap(gn);
         e = en;
         if (drop <= 1e-7 * std::fabs(e)) break;
-        if (meter_.spent(work_, bad_count_) || work_ >= stop_at) return;
+        if (meter_.spent(work_, bad_count_, beat_) || work_ >= stop_at) return;
       }
       energy.energy(x, eps, nullptr, detmin);
+      detmin_ = detmin;
       work_ += cost;
       if (detmin > 0 && std::fabs(e_before - e) <= 1e-5 * std::fabs(e)) break;
       const double sigma = std::max(1.0 - e / e_before, 0.1);
@@ -521,6 +674,10 @@ class Breaker {
   std::size_t work_ = 0;
   std::vector<std::int32_t> local_;
   WorkMeter meter_;
+  // The untangler's view of minimise (the breaker's regions leave them be).
+  std::function<void()> beat_;
+  std::size_t outer_done_ = 0;
+  double detmin_ = 0.0;
 };
 
 }  // namespace
@@ -557,6 +714,52 @@ JamBreakerReport break_jams(TetMesh& mesh, const MeshTopology& topo, const std::
   rep.budget_extensions = b.meter().extensions();
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
+}
+
+UntangleReport untangle_free_vertices(TetMesh& mesh, const MeshTopology& topo, const std::vector<std::uint8_t>& fixed,
+                                      const TetMesh& reference, const UntangleOptions& opt,
+                                      const std::function<void(const UntangleProgress&)>& progress) {
+  if (fixed.size() != mesh.points.size())
+    throw std::invalid_argument("untangle_free_vertices: fixed must have one entry per vertex");
+  if (topo.num_vertices() != mesh.points.size() || topo.num_tets() != mesh.tets.size())
+    throw std::invalid_argument("untangle_free_vertices: the topology is not the mesh's (sizes differ)");
+  if (reference.tets.size() != mesh.tets.size())
+    throw std::invalid_argument("untangle_free_vertices: the reference has another number of tets");
+  for (const Tet& t : reference.tets)
+    for (const std::int32_t v : t)
+      if (v < 0 || static_cast<std::size_t>(v) >= reference.points.size())
+        throw std::invalid_argument("untangle_free_vertices: a reference tet names a vertex it does not have");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<JamRole> role(mesh.points.size(), JamRole::Free);
+  for (std::size_t v = 0; v < role.size(); ++v)
+    if (fixed[v]) role[v] = JamRole::Fixed;
+  // The breaker's loop, with one region and the caller's bounds.
+  JamBreakerOptions jo;
+  jo.outer_iterations = opt.outer_iterations;
+  jo.inner_iterations = opt.inner_iterations;
+  jo.lambda = opt.lambda;
+  jo.region_work = opt.work > 0 ? opt.work : SIZE_MAX / 4;
+  jo.budget = CorrectionBudget{opt.work, opt.seconds, opt.heartbeat, opt.work, opt.work};
+  JamBreakerReport jr;
+  const JamSlideRules none;
+  Breaker b(mesh, topo, role, none, jo, jr);
+  UntangleReport rep;
+  b.untangle(reference, opt.threads, rep, progress);
+  rep.work = b.work();
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+std::string untangle_note(const UntangleReport& r) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "global untangling (every free vertex at once, each tet aiming at the model's shape; kept by exact "
+                "count): %zu -> %zu non-positive tets%s; %zu free vertices, %zu tets, %zu eps updates, smallest det J "
+                "%.3g, work %.3g M units, %.3g s%s%s",
+                r.before, r.after, r.kept || r.before == 0 ? "" : " (the minimum had no fewer: not kept)", r.free_vertices,
+                r.elements, r.outer_iterations, r.detmin, static_cast<double>(r.work) / 1e6, r.seconds,
+                r.stop ? ", stopped: " : "", r.stop ? to_string(*r.stop) : "");
+  return buf;
 }
 
 std::string jam_note(const JamBreakerReport& r) {

@@ -62,6 +62,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -163,5 +164,64 @@ JamBreakerReport break_jams(TetMesh& mesh, const MeshTopology& topo, const std::
 
 /// One line for a stage's notes: what the breaker did.
 std::string jam_note(const JamBreakerReport& r);
+
+// The global untangler of vsdm map's v6-v7 (issue 13): the same energy and
+// loop as the breaker's regions, over every free vertex of the mesh at
+// once, the constrained vertices fixed. Where the breaker starts from each
+// tet's own shape (a jam's neighbourhood is already good), this one aims
+// every tet at the shape it has in a reference mesh of the same
+// connectivity (vsdm map: the aligned model), since after v6 thousands of
+// tets are non-positive and the positive ones around them are no shape to
+// keep. On a 3-pyramid TetGen kidney (87,697 tets), v6 left 3,863
+// non-positive tets; methods 1 and 2 took them to 102-259 and jammed there
+// in each of three v5 attempts, while this took them to 13 (21 s) and v7
+// cleared those in 0.2 s.
+//
+// The result is kept only if, by exact predicates, fewer tets of the mesh
+// are non-positive than before; else every position is restored bit for
+// bit. So the count never rises, and the fixed vertices never move.
+// Bounded by its own work meter (kEnergyWorkPerElement units per element
+// and evaluation, the exact counts one unit per tet).
+
+struct UntangleOptions {
+  std::size_t outer_iterations = 30;  ///< eps updates
+  std::size_t inner_iterations = 100; ///< L-BFGS iterations per update
+  double lambda = 1.0;                ///< the volume term's weight
+  /// Work units in all (0: unbounded), and a wall-clock guard (0: none);
+  /// progress every `heartbeat` units.
+  std::size_t work = 0;
+  double seconds = 0.0;
+  std::size_t heartbeat = 20'000'000;
+  /// Threads for the energy (0: every core); the result does not depend on it.
+  unsigned threads = 1;
+};
+
+struct UntangleReport {
+  std::size_t before = 0, after = 0;  ///< non-positive tets of the mesh (exact)
+  bool kept = false;                  ///< the minimum was kept (after < before)
+  std::size_t free_vertices = 0, elements = 0;
+  std::size_t outer_iterations = 0;   ///< eps updates run
+  double detmin = 0.0;                ///< the smallest det J at the end (reference to map)
+  std::size_t work = 0;
+  std::optional<CorrectionStop> stop; ///< set when the budget or the guard ended it
+  double seconds = 0.0;
+};
+
+struct UntangleProgress {
+  std::size_t outer = 0;  ///< eps updates so far
+  double detmin = 0.0;
+  std::size_t work = 0, cap = 0;
+};
+
+/// Untangles `mesh` in place: fixed[v] != 0 never moves. `reference` has
+/// the mesh's tets (same count and order) and positive tets in its own
+/// points. std::invalid_argument for wrong sizes or a reference tet that
+/// is flat.
+UntangleReport untangle_free_vertices(TetMesh& mesh, const MeshTopology& topo, const std::vector<std::uint8_t>& fixed,
+                                      const TetMesh& reference, const UntangleOptions& options,
+                                      const std::function<void(const UntangleProgress&)>& progress = {});
+
+/// One line for a stage's notes: what the untangler did.
+std::string untangle_note(const UntangleReport& r);
 
 }  // namespace vsdm

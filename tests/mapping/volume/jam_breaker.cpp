@@ -365,3 +365,158 @@ TEST_CASE("methods 1 and 2 hand their jam to the breaker and report it", "[jam_b
   CHECK(jam_beats >= 1);
   CHECK(vsdm::jam_note(r.jam).find(std::to_string(r.jam.before) + " -> 0 non-positive") != std::string::npos);
 }
+
+// untangle_free_vertices: every free vertex at once, aiming at a reference.
+
+namespace {
+
+// A cube of n cells, the reference, and the same cube with every interior
+// vertex mirrored through the plane x = 1/2 (a grid position again, so
+// the tangle has a valid answer: the reference itself).
+struct Mirrored {
+  TetMesh reference, mesh;
+  std::vector<std::uint8_t> fixed;
+};
+
+Mirrored mirrored_cube(int n, double jitter, std::uint64_t seed) {
+  vsdm::CubeMeshOptions o;
+  o.n = n;
+  o.jitter = jitter;
+  o.seed = seed;
+  Mirrored m{vsdm::make_cube_mesh(o), {}, {}};
+  m.mesh = m.reference;
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m.mesh);
+  m.fixed.assign(m.mesh.points.size(), 0);
+  for (std::size_t v = 0; v < m.mesh.points.size(); ++v) {
+    m.fixed[v] = topo.on_boundary(static_cast<std::int32_t>(v));
+    if (!m.fixed[v]) m.mesh.points[v][0] = 1.0 - m.mesh.points[v][0];
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("the global untangler clears a mirrored cube's interior, fixed vertices keep their bits", "[jam_breaker][untangle]") {
+  for (const auto& [n, jitter] : std::vector<std::pair<int, double>>{{4, 0.0}, {5, 0.1}, {6, 0.2}}) {
+    INFO("n " << n << ", jitter " << jitter);
+    Mirrored c = mirrored_cube(n, jitter, 7);
+    REQUIRE(oracle_non_positive(c.reference) == 0);
+    const std::size_t bad = oracle_non_positive(c.mesh);
+    REQUIRE(bad > 0);
+    const TetMesh input = c.mesh;
+    const vsdm::MeshTopology topo = vsdm::MeshTopology::build(c.mesh);
+    std::size_t beats = 0;
+    vsdm::UntangleOptions uo;
+    uo.heartbeat = 1;
+    const vsdm::UntangleReport r = vsdm::untangle_free_vertices(c.mesh, topo, c.fixed, c.reference, uo,
+                                                                [&](const vsdm::UntangleProgress&) { ++beats; });
+    CHECK(r.before == bad);
+    CHECK(r.after == oracle_non_positive(c.mesh));
+    CHECK(r.after == 0);
+    CHECK(r.kept);
+    CHECK(beats >= 1);
+    CHECK(r.free_vertices == static_cast<std::size_t>((n - 1) * (n - 1) * (n - 1)));
+    for (std::size_t v = 0; v < c.fixed.size(); ++v)
+      if (c.fixed[v]) REQUIRE(same_bits(c.mesh.points[v], input.points[v]));
+    CHECK(c.mesh.tets == input.tets);
+    CHECK(vsdm::untangle_note(r).find(std::to_string(bad) + " -> 0 non-positive tets;") != std::string::npos);
+    // The same bits on three threads (the energy's chunks are combined in
+    // a fixed order).
+    TetMesh again = input;
+    uo.threads = 3;
+    const vsdm::UntangleReport r3 = vsdm::untangle_free_vertices(again, topo, c.fixed, c.reference, uo);
+    CHECK(r3.work == r.work);
+    CHECK(std::memcmp(again.points.data(), c.mesh.points.data(), input.points.size() * sizeof(Point3)) == 0);
+  }
+}
+
+TEST_CASE("the global untangler never raises the count, restores bit for bit, and repeats itself", "[jam_breaker][untangle]") {
+  std::mt19937_64 rng(31);
+  std::size_t kept = 0, bounded_stops = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    INFO("trial " << trial);
+    Jam j = cube_jam(3 + trial % 3, 0.4 + 0.1 * (trial % 6), 2000 + static_cast<std::uint64_t>(trial));
+    vsdm::CubeMeshOptions o;
+    o.n = 3 + trial % 3;
+    const TetMesh reference = vsdm::make_cube_mesh(o);
+    std::uniform_int_distribution<std::size_t> pick(0, j.mesh.points.size() - 1);
+    std::uniform_real_distribution<double> u(-0.6, 0.6);
+    for (int k = 0; k < 6; ++k) {
+      const std::size_t v = pick(rng);
+      if (j.role[v] == JamRole::Free)
+        for (double& c : j.mesh.points[v]) c += u(rng);
+    }
+    const std::vector<std::uint8_t> fixed = fixed_of(j.role);
+    const TetMesh input = j.mesh;
+    const std::size_t bad = oracle_non_positive(j.mesh);
+    const vsdm::MeshTopology topo = vsdm::MeshTopology::build(j.mesh);
+    vsdm::UntangleOptions uo;
+    uo.work = trial % 2 ? 300'000 : 0;  // half of them bounded, most below their need
+    const vsdm::UntangleReport r = vsdm::untangle_free_vertices(j.mesh, topo, fixed, reference, uo);
+    CHECK(r.before == bad);
+    CHECK(r.after == oracle_non_positive(j.mesh));
+    CHECK(r.after <= bad);
+    CHECK(r.kept == (r.after < bad));
+    kept += r.kept;
+    bounded_stops += r.stop.has_value();
+    if (!r.kept) CHECK(std::memcmp(j.mesh.points.data(), input.points.data(), input.points.size() * sizeof(Point3)) == 0);
+    // The bound is checked between L-BFGS steps: one step (up to 30 line-search
+    // evaluations) and the exact counts may pass it.
+    if (uo.work > 0) CHECK(r.work <= uo.work + 4 * input.tets.size() * 40);
+    for (std::size_t v = 0; v < fixed.size(); ++v)
+      if (fixed[v]) REQUIRE(same_bits(j.mesh.points[v], input.points[v]));
+    TetMesh again = input;
+    const vsdm::UntangleReport r2 = vsdm::untangle_free_vertices(again, topo, fixed, reference, uo);
+    CHECK(r2.work == r.work);
+    CHECK(std::memcmp(again.points.data(), j.mesh.points.data(), input.points.size() * sizeof(Point3)) == 0);
+  }
+  // Not vacuous: most trials lowered the count, and some bounded ones
+  // stopped at their budget.
+  CHECK(kept >= 5);
+  CHECK(bounded_stops >= 1);
+}
+
+TEST_CASE("a tet with four fixed vertices: the untangler cannot lower the count and restores every bit",
+          "[jam_breaker][untangle]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 3;
+  o.jitter = 0.2;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  const vsdm::MeshTopology t0 = vsdm::MeshTopology::build(m);
+  vsdm::glue_tet(m, t0.boundary_triangles()[0], -0.1, 1);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  std::vector<std::uint8_t> fixed(m.points.size(), 0);
+  for (std::size_t v = 0; v < m.points.size(); ++v) fixed[v] = topo.on_boundary(static_cast<std::int32_t>(v));
+  REQUIRE(fixed.back());
+  TetMesh reference = m;
+  reference.points.back() = [&] {  // the glued apex on the outer side: a positive reference
+    vsdm::TetMesh r = m;
+    vsdm::glue_tet(r, t0.boundary_triangles()[0], 0.1, 1);
+    return r.points.back();
+  }();
+  REQUIRE(oracle_non_positive(reference) == 0);
+  REQUIRE(oracle_non_positive(m) == 1);
+  const TetMesh input = m;
+  const vsdm::UntangleReport r = vsdm::untangle_free_vertices(m, topo, fixed, reference, {});
+  CHECK(r.before == 1);
+  CHECK(r.after == 1);
+  CHECK_FALSE(r.kept);
+  CHECK(std::memcmp(m.points.data(), input.points.data(), m.points.size() * sizeof(Point3)) == 0);
+  CHECK(vsdm::untangle_note(r).find("not kept") != std::string::npos);
+}
+
+TEST_CASE("bad input to the untangler throws invalid_argument", "[jam_breaker][untangle]") {
+  vsdm::CubeMeshOptions o;
+  o.n = 2;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
+  std::vector<std::uint8_t> fixed(m.points.size() - 1, 0);
+  CHECK_THROWS_AS(vsdm::untangle_free_vertices(m, topo, fixed, m, {}), std::invalid_argument);
+  fixed.assign(m.points.size(), 0);
+  TetMesh fewer = m;
+  fewer.tets.pop_back();
+  CHECK_THROWS_AS(vsdm::untangle_free_vertices(m, topo, fixed, fewer, {}), std::invalid_argument);
+  TetMesh flat = m;
+  for (Point3& p : flat.points) p[2] = 0;  // every reference tet flat
+  CHECK_THROWS_AS(vsdm::untangle_free_vertices(m, topo, fixed, flat, {}), std::invalid_argument);
+}
