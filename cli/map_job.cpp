@@ -48,6 +48,7 @@ MapSettings map_settings(const Options& o) {
   opt.inner_margin = o.double_value("inner-margin", opt.inner_margin, 0.0, 0.5);
   opt.inner_shell_fit = !o.flag("no-shell-fit");
   opt.side_check = !o.flag("no-side-check");
+  opt.global_untangle = !o.flag("no-untangle");
   opt.inner_attempts = static_cast<std::size_t>(
       o.int_value("inner-attempts", static_cast<std::int64_t>(opt.inner_attempts), 1, 100));
   opt.final_corrections = static_cast<std::size_t>(

@@ -197,6 +197,7 @@ std::string map_json(const MapRun& run, const VsdmResult& r, int exit_code) {
   j.key("inner_margin").value(run.options.inner_margin);
   j.key("inner_shell_fit").value(run.options.inner_shell_fit);
   j.key("side_check").value(run.options.side_check);
+  j.key("global_untangle").value(run.options.global_untangle);
   j.key("preserving_sweeps").value(static_cast<std::uint64_t>(run.options.preserving_sweeps));
   j.key("inner_attempts").value(static_cast<std::uint64_t>(run.options.inner_attempts));
   j.key("final_corrections").value(static_cast<std::uint64_t>(run.options.final_corrections));

@@ -14,6 +14,7 @@
 #include "mapping/metrics/tet_quality.h"
 #include "mapping/certificate/map_certificate.h"
 #include "kernel/parallel/thread_pool.h"
+#include "mapping/volume/jam_breaker.h"
 #include "mapping/volume/preserving_map.h"
 #include "mapping/volume/quality_optimization.h"
 #include "mapping/volume/relaxation.h"
@@ -90,6 +91,7 @@ class Pipeline {
   void v1();
   void relax(const std::string& name, const std::vector<std::uint8_t>& fixed);
   void side_check();
+  void untangle();
   void correct(const std::string& name, bool with_inner, bool after_v8 = false);
   void final_corrections();
   // Non-positive tets the last stage left.
@@ -294,6 +296,30 @@ void Pipeline::relax(const std::string& name, const std::vector<std::uint8_t>& f
   st.notes.push_back("fixed point of the centroid sweeps by a sparse solve (conjugate gradient, Eigen's incomplete "
                      "Cholesky, the three coordinates concurrently): " + std::to_string(rr.iterations) + " iterations, relative residual " +
                      fmt(rr.residual) + ", fixed-point error " + fmt(rr.fixed_point_error));
+  stage_done(st, t0);
+}
+
+// v6's global untangling (untangle_free_vertices), a stage of its own named
+// v6: every free vertex at once, the OMS and IMS fixed where v5 put them,
+// each tet aiming at the aligned model's shape.
+void Pipeline::untangle() {
+  const auto t0 = Clock::now();
+  VsdmStage st;
+  st.name = "v6";
+  st.title = "global untangling of the inner vertices, OMS and IMS fixed";
+  progress("v6", 0, "global untangling");
+  UntangleOptions uo;
+  uo.work = opt_.untangle_work_per_tet * r_.mapped.tets.size();
+  uo.seconds = opt_.correction_budget.seconds;
+  uo.threads = r_.threads;
+  const UntangleReport ur = untangle_free_vertices(r_.mapped, topo_, constrained_, aligned_, uo, [&](const UntangleProgress& p) {
+    progress("v6", p.cap > 0 ? static_cast<double>(p.work) / static_cast<double>(p.cap) : 0.0,
+             "global untangling: " + std::to_string(p.outer) + " eps updates, smallest det J " + fmt(p.detmin) + ", work " +
+                 fmt(static_cast<double>(p.work) / 1e6) + " M units" +
+                 (p.cap > 0 ? " (cap " + fmt(static_cast<double>(p.cap) / 1e6) + " M)" : std::string()));
+  });
+  st.moves = ur.kept ? ur.free_vertices : 0;
+  st.notes.push_back(untangle_note(ur));
   stage_done(st, t0);
 }
 
@@ -609,7 +635,8 @@ void Pipeline::inner_steps() {
     if (a > 0) r_.mapped.points = after_v4;
     v5(a);
     relax("v6", constrained_);
-    const std::vector<Point3> after_v6 = opt_.side_check ? r_.mapped.points : std::vector<Point3>{};
+    const std::vector<Point3> after_v6 =
+        opt_.side_check || opt_.global_untangle ? r_.mapped.points : std::vector<Point3>{};
     correct("v7", true);
     std::size_t bad = left();
     // When v7 leaves tets: v7 again from v6's output with the side check
@@ -629,6 +656,24 @@ void Pipeline::inner_steps() {
         bad = with;
       else
         keep("v7", std::move(without), "kept: v7 from v6 without the side check (" + std::to_string(bad) +
+                                           " non-positive tets, " + std::to_string(with) + " with it)");
+    }
+    // When v7 still leaves tets: v7 again from v6's output after the global
+    // untangling, and the run that leaves fewer is kept. Methods 1 and 2
+    // move one vertex (or one small region) at a time; on a 3-pyramid
+    // TetGen kidney they took v6's 3,863 non-positive tets to 176-259 and
+    // jammed there, while the untangling left 30, which v7 cleared
+    // (docs/volume_mapping.md).
+    if (bad > 0 && opt_.global_untangle) {
+      std::vector<Point3> without = r_.mapped.points;
+      r_.mapped.points = after_v6;
+      untangle();
+      correct("v7", true);
+      const std::size_t with = left();
+      if (with < bad)
+        bad = with;
+      else
+        keep("v7", std::move(without), "kept: v7 without the global untangling (" + std::to_string(bad) +
                                            " non-positive tets, " + std::to_string(with) + " with it)");
     }
     if (bad < best) {

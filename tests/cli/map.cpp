@@ -301,6 +301,19 @@ TEST_CASE("vsdm map --no-side-check is in the report's options and turns the sid
   CHECK(roff.find("side check") == std::string::npos);
 }
 
+TEST_CASE("vsdm map --no-untangle is in the report's options and turns the global untangling off", "[cli][map]") {
+  TempDir d;
+  const MapPair m = map_with_and_without(d, 12, "--no-untangle");
+  INFO(m.plain.output);
+  INFO(m.flagged.output);
+  CHECK(m.plain_json.find("\"global_untangle\": true") != std::string::npos);
+  CHECK(m.flagged_json.find("\"global_untangle\": false") != std::string::npos);
+  // It runs only where v7 still leaves tets after the side check
+  // (tests/mapping/pipeline checks that); with the flag it never does.
+  CHECK(m.flagged_json.find("global untangling") == std::string::npos);
+  CHECK(m.flagged.output.find("global untangling") == std::string::npos);
+}
+
 TEST_CASE("vsdm map --final-corrections is in the report's options, and its range is checked", "[cli][map]") {
   TempDir d;
   const MapPair m = map_with_and_without(d, 12, "--final-corrections 0");

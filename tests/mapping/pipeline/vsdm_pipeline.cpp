@@ -318,6 +318,7 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   // own, from the first v6's positions) and v7 again, and when that leaves
   // no fewer, a v7 entry restoring the first v7.
   const std::size_t i4 = static_cast<std::size_t>(std::find(names.begin(), names.end(), "v4") - names.begin());
+  const MeshTopology model_topo = MeshTopology::build(model);
   std::size_t best = SIZE_MAX;
   std::vector<std::size_t> ends;  // each attempt's last stage
   for (std::size_t a = 0; a < v5.size(); ++a) {
@@ -344,6 +345,34 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
         CHECK(points[i + 5] == points[i + 2]);
         end = i + 5;
       }
+    }
+    // When tets are still left: the global untangling (a v6 of its own,
+    // from the first v6's positions, moving free vertices only and never
+    // raising v6's count) and v7 again, and when that leaves no fewer, a v7
+    // entry restoring the best so far.
+    if (left > 0) {
+      const std::size_t u = end + 1;
+      REQUIRE(names.size() > u + 1);
+      CHECK(names[u] == "v6");
+      CHECK(titles[u].rfind("global untangling", 0) == 0);
+      CHECK(bad[u] <= bad[i + 1]);
+      if (moves[u] == 0) CHECK(points[u] == points[i + 1]);  // not kept: v6's positions, bit for bit
+      else CHECK(bad[u] < bad[i + 1]);
+      std::size_t moved_oms = 0;
+      for (std::size_t v = 0; v < points[i + 1].size(); ++v)
+        moved_oms += model_topo.on_boundary(static_cast<std::int32_t>(v)) && points[i + 1][v] != points[u][v];
+      CHECK(moved_oms == 0);
+      CHECK(names[u + 1] == "v7");
+      const std::vector<Point3>& before = points[end];
+      end = u + 1;
+      if (bad[u + 1] >= left) {
+        REQUIRE(names.size() > u + 2);
+        CHECK(names[u + 2] == "v7");
+        CHECK(titles[u + 2].rfind("kept: v7 without the global untangling", 0) == 0);
+        CHECK(points[u + 2] == before);
+        end = u + 2;
+      }
+      left = std::min(left, bad[u + 1]);
     }
     CHECK(bad[end] == left);
     ends.push_back(end);
@@ -443,10 +472,12 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   VsdmOptions paper = quick_options();
   paper.inner_attempts = 2;
   paper.side_check = false;
+  paper.global_untangle = false;
   std::vector<std::string> seq;
   paper.on_stage = [&](const VsdmStage& st, const TetMesh&) {
     if (st.name == "v5" || st.name == "v6" || st.name == "v7") seq.push_back(st.name);
     CHECK(st.title.find("side check") == std::string::npos);
+    CHECK(st.title.find("global untangling") == std::string::npos);
   };
   run_vsdm(model, spec, paper);
   REQUIRE(seq.size() >= 3);
