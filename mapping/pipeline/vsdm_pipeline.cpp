@@ -311,8 +311,8 @@ void Pipeline::untangle() {
   UntangleOptions uo;
   uo.work = opt_.untangle_work_per_tet * r_.mapped.tets.size();
   // The work cap binds first: on brain_tetgen_q12 (665k tets) one thread
-  // spends it in about 150 s, past the correction's 120 s guard, which would
-  // make the result depend on the machine.
+  // spent it in 177 s, past the correction's 120 s guard, which would make
+  // the result depend on the machine.
   uo.seconds = 4 * opt_.correction_budget.seconds;
   uo.threads = r_.threads;
   const UntangleReport ur = untangle_free_vertices(r_.mapped, topo_, constrained_, aligned_, uo, [&](const UntangleProgress& p) {
