@@ -74,6 +74,17 @@ std::size_t oracle_unreachable(const TetMesh& m, const std::vector<JamRole>& rol
 
 bool same_bits(const Point3& a, const Point3& b) { return std::memcmp(&a, &b, sizeof(Point3)) == 0; }
 
+// A jittered 3-cell cube with a tet glued onto its first boundary
+// triangle, the apex `height` along the outward normal (below 0: inverted).
+TetMesh cube_with_glued_tet(double height) {
+  vsdm::CubeMeshOptions o;
+  o.n = 3;
+  o.jitter = 0.2;
+  TetMesh m = vsdm::make_cube_mesh(o);
+  vsdm::glue_tet(m, vsdm::MeshTopology::build(m).boundary_triangles()[0], height, 1);
+  return m;
+}
+
 // The boundary triangles at each vertex of a ball.
 std::vector<std::vector<std::size_t>> triangles_around(const vsdm::test::BallMesh& b) {
   std::vector<std::vector<std::size_t>> around(b.mesh.points.size());
@@ -105,12 +116,7 @@ vsdm::JamSlideRules sphere_rules(const vsdm::test::BallMesh& b, const vsdm::Sphe
 }  // namespace
 
 TEST_CASE("a tet with four fixed vertices: the breaker changes nothing and says so", "[jam_breaker]") {
-  vsdm::CubeMeshOptions o;
-  o.n = 3;
-  o.jitter = 0.2;
-  TetMesh m = vsdm::make_cube_mesh(o);
-  const vsdm::MeshTopology t0 = vsdm::MeshTopology::build(m);
-  vsdm::glue_tet(m, t0.boundary_triangles()[0], -0.1, 1);
+  TetMesh m = cube_with_glued_tet(-0.1);
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
   const std::vector<JamRole> role = boundary_fixed(m, topo);  // the glued tet's four vertices too
   REQUIRE(role.back() == JamRole::Fixed);
@@ -478,22 +484,12 @@ TEST_CASE("the global untangler never raises the count, restores bit for bit, an
 
 TEST_CASE("a tet with four fixed vertices: the untangler cannot lower the count and restores every bit",
           "[jam_breaker][untangle]") {
-  vsdm::CubeMeshOptions o;
-  o.n = 3;
-  o.jitter = 0.2;
-  TetMesh m = vsdm::make_cube_mesh(o);
-  const vsdm::MeshTopology t0 = vsdm::MeshTopology::build(m);
-  vsdm::glue_tet(m, t0.boundary_triangles()[0], -0.1, 1);
+  TetMesh m = cube_with_glued_tet(-0.1);
   const vsdm::MeshTopology topo = vsdm::MeshTopology::build(m);
   std::vector<std::uint8_t> fixed(m.points.size(), 0);
   for (std::size_t v = 0; v < m.points.size(); ++v) fixed[v] = topo.on_boundary(static_cast<std::int32_t>(v));
   REQUIRE(fixed.back());
-  TetMesh reference = m;
-  reference.points.back() = [&] {  // the glued apex on the outer side: a positive reference
-    vsdm::TetMesh r = m;
-    vsdm::glue_tet(r, t0.boundary_triangles()[0], 0.1, 1);
-    return r.points.back();
-  }();
+  const TetMesh reference = cube_with_glued_tet(0.1);  // the apex on the outer side: a positive reference
   REQUIRE(oracle_non_positive(reference) == 0);
   REQUIRE(oracle_non_positive(m) == 1);
   const TetMesh input = m;
