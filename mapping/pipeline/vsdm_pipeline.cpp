@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -642,43 +643,34 @@ void Pipeline::inner_steps() {
         opt_.side_check || opt_.global_untangle ? r_.mapped.points : std::vector<Point3>{};
     correct("v7", true);
     std::size_t bad = left();
-    // When v7 leaves tets: v7 again from v6's output with the side check
-    // (mapping/volume/side_check.h), and the run that leaves fewer is kept.
+    // v7 again from v6's output after `step` (a v6 of its own), keeping the
+    // run that leaves fewer; a v7 entry restores the other when it is no
+    // better.
+    const auto again = [&](const std::function<void()>& step, const std::string& without) {
+      std::vector<Point3> before = r_.mapped.points;
+      r_.mapped.points = after_v6;
+      step();
+      correct("v7", true);
+      const std::size_t with = left();
+      if (with < bad)
+        bad = with;
+      else
+        keep("v7", std::move(before), "kept: v7 " + without + " (" + std::to_string(bad) + " non-positive tets, " +
+                                          std::to_string(with) + " with it)");
+    };
+    // When v7 leaves tets: the side check (mapping/volume/side_check.h).
     // Only then: v7's outcome from a better start is not always better (on
     // a hand-made chain defect of our brain, certified from the paper's v6,
     // 1-22 tets stayed with the check), while on a TetGen brain v6 had left
     // 1008 free vertices of the background inside putamen 51 and v7 189
     // tets around them (59 with the check).
-    if (bad > 0 && opt_.side_check) {
-      std::vector<Point3> without = r_.mapped.points;
-      r_.mapped.points = after_v6;
-      side_check();
-      correct("v7", true);
-      const std::size_t with = left();
-      if (with < bad)
-        bad = with;
-      else
-        keep("v7", std::move(without), "kept: v7 from v6 without the side check (" + std::to_string(bad) +
-                                           " non-positive tets, " + std::to_string(with) + " with it)");
-    }
-    // When v7 still leaves tets: v7 again from v6's output after the global
-    // untangling, and the run that leaves fewer is kept. Methods 1 and 2
+    if (bad > 0 && opt_.side_check) again([&] { side_check(); }, "from v6 without the side check");
+    // When v7 still leaves tets: the global untangling. Methods 1 and 2
     // move one vertex (or one small region) at a time; on a 3-pyramid
     // TetGen kidney they took v6's 3,863 non-positive tets to 176-259 and
     // jammed there, while the untangling left 30, which v7 cleared
     // (docs/volume_mapping.md).
-    if (bad > 0 && opt_.global_untangle) {
-      std::vector<Point3> without = r_.mapped.points;
-      r_.mapped.points = after_v6;
-      untangle();
-      correct("v7", true);
-      const std::size_t with = left();
-      if (with < bad)
-        bad = with;
-      else
-        keep("v7", std::move(without), "kept: v7 without the global untangling (" + std::to_string(bad) +
-                                           " non-positive tets, " + std::to_string(with) + " with it)");
-    }
+    if (bad > 0 && opt_.global_untangle) again([&] { untangle(); }, "without the global untangling");
     if (bad < best) {
       best = bad;
       best_attempt = a;
