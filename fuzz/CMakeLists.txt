@@ -82,6 +82,8 @@ vsdm_add_fuzzer(fuzz_surface_correction vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBR
 vsdm_add_fuzzer(fuzz_correction_budget vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # The jam breaker (mapping/volume/jam_breaker.h) on hard tangles, free and sliding, against GMP rationals.
 vsdm_add_fuzzer(fuzz_jam_breaker vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# The global untangler (untangle_free_vertices, mapping/volume/jam_breaker.h) on hard tangles, against GMP rationals.
+vsdm_add_fuzzer(fuzz_untangle vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # v9's region lift (mapping/volume/region_lift.h) on crushed and tangled cubes, against GMP rationals.
 vsdm_add_fuzzer(fuzz_region_lift vsdm_mapping ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 # The same with the boundary of crushed balls sliding along their sphere (RegionLiftSurfaces), against GMP rationals.
