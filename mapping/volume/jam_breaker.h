@@ -172,10 +172,10 @@ std::string jam_note(const JamBreakerReport& r);
 // every tet at the shape it has in a reference mesh of the same
 // connectivity (vsdm map: the aligned model), since after v6 thousands of
 // tets are non-positive and the positive ones around them are no shape to
-// keep. On a 3-pyramid TetGen kidney (87,697 tets), v6 left 3,863
-// non-positive tets; methods 1 and 2 took them to 102-259 and jammed there
-// in each of three v5 attempts, while this took them to 13 (21 s) and v7
-// cleared those in 0.2 s.
+// keep. On a 3-pyramid TetGen kidney (87,697 tets), v6 left 3,453-3,863
+// non-positive tets; methods 1 and 2 took them to 56-259 and jammed there
+// in each of three v5 attempts, while this, at vsdm map's work cap, took
+// the first attempt's 3,863 to 30 (18 s on 2 threads) and v7 cleared them.
 //
 // The result is kept only if, by exact predicates, fewer tets of the mesh
 // are non-positive than before; else every position is restored bit for
@@ -214,9 +214,10 @@ struct UntangleProgress {
 };
 
 /// Untangles `mesh` in place: fixed[v] != 0 never moves. `reference` has
-/// the mesh's tets (same count and order) and positive tets in its own
-/// points. std::invalid_argument for wrong sizes or a reference tet that
-/// is flat.
+/// the mesh's tets (same count and order), meant positive in its own
+/// points (an inverted one is aimed at; the exact verdict still keeps the
+/// count from rising). std::invalid_argument for wrong sizes or a
+/// reference tet that is flat.
 UntangleReport untangle_free_vertices(TetMesh& mesh, const MeshTopology& topo, const std::vector<std::uint8_t>& fixed,
                                       const TetMesh& reference, const UntangleOptions& options,
                                       const std::function<void(const UntangleProgress&)>& progress = {});
