@@ -162,8 +162,9 @@ std::vector<CommandSpec> make_specs() {
                                   "of the model's shell"},
         {"no-side-check", nullptr, "when v7 leaves non-positive tets, do not run it again from v6 with the free "
                                    "vertices on the wrong side of an IMS or the OMS moved across it"},
-        {"no-untangle", nullptr, "when v7 still leaves non-positive tets, do not run it again from v6 after a global "
-                                 "untangling of every free vertex"},
+        {"no-untangle", nullptr, "when the final corrections still leave non-positive tets, do not try the last "
+                                 "resort: a global untangling of every free vertex from each attempt's v6 output, "
+                                 "then v7, v8 and the final corrections again"},
         {"inner-attempts", "N", "v5-v7 attempts with other mSDM seeds when v7 leaves non-positive tets (default 3)"},
         {"final-corrections", "N", "while v8 leaves non-positive tets, up to N rounds of v7 again from v8's output "
                                    "and v8 again in another vertex order; 0: none (default 4)"},

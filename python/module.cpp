@@ -437,7 +437,7 @@ target file. options: seed, threads, mu_v, fill, sweeps, inner_margin,
 inner_attempts, final_corrections, quality_passes, quality_goal, max_ids (the tool's --seed,
 ... with its defaults and ranges), and the flags no_shell_fit (the inner
 targets as PCA places them), no_side_check (no second v7 after the side check),
-no_untangle (no v7 again after the global untangling) and
+no_untangle (no last resort of the global untangling) and
 quiet (no progress lines on stderr).
 
 Returns the mapped points ((n, 3) float64; the tets and labels are the

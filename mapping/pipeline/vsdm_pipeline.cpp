@@ -100,10 +100,24 @@ class Pipeline {
   // Puts `points` back (a better state an earlier stage left) and records it as a stage entry.
   void keep(const std::string& name, std::vector<Point3> points, const std::string& title);
   std::size_t final_rounds_ = 0, before_final_ = 0;  // the final corrections' rounds, and the tets left before them
+  // What one attempt of v5-v7 left that did not clear: v6's output, its end
+  // state and its count, and its inner targets (for untangled_pass).
+  struct Attempt {
+    std::vector<Point3> after_v6, end;
+    std::size_t bad = 0;
+    std::vector<EllipsoidTarget> inner;
+    std::vector<EllipsoidPose> poses;
+  };
+  std::vector<Attempt> attempts_;
+  // What the untangled pass left, and what the map left before it (SIZE_MAX: it did not run).
+  std::size_t untangled_left_ = SIZE_MAX, untangled_from_ = SIZE_MAX;
   std::string sharp_near(const std::vector<std::int32_t>& tets) const;
   VolumeDistortion preserve(const std::string& name, const std::vector<std::uint8_t>& fixed, std::size_t round = 0);
   void v5(std::size_t attempt);
   void inner_steps();
+  std::size_t again(const std::vector<Point3>& from, const std::function<void()>& step, const std::string& without,
+                    std::size_t bad);
+  void untangled_pass();
   void v9();
   bool certifies_in_memory();
   void table();
@@ -624,69 +638,123 @@ void Pipeline::keep(const std::string& name, std::vector<Point3> points, const s
   stage_done(st, t0);
 }
 
+// v7 again from `from` (v6's output) after `step` (a v6 of its own), with
+// `bad` tets left by the state in memory: keeps the run that leaves fewer
+// (a v7 entry restores the other when it is no better) and returns what is
+// left.
+std::size_t Pipeline::again(const std::vector<Point3>& from, const std::function<void()>& step,
+                            const std::string& without, std::size_t bad) {
+  std::vector<Point3> before = r_.mapped.points;
+  r_.mapped.points = from;
+  step();
+  correct("v7", true);
+  const std::size_t with = left();
+  if (with < bad) return with;
+  keep("v7", std::move(before), "kept: v7 " + without + " (" + std::to_string(bad) + " non-positive tets, " +
+                                    std::to_string(with) + " with it)");
+  return bad;
+}
+
 // Steps v5-v7, attempted again from the state after v4 with other mSDM
 // seeds while v7 leaves non-positive tets (a jam of free vertices that
 // Correction method 1 cannot undo one vertex at a time depends on where
-// mSDM put the IMS vertices); the best attempt is kept.
+// mSDM put the IMS vertices); the best attempt is kept. Each attempt's v6
+// output and end state are kept for the global untangling (untangled_pass).
 void Pipeline::inner_steps() {
   const std::vector<Point3> after_v4 = r_.mapped.points;
-  std::vector<Point3> best_points;
-  std::vector<EllipsoidTarget> best_inner;
-  std::vector<EllipsoidPose> best_poses;
   std::size_t best = SIZE_MAX, best_attempt = 0;
   const std::size_t attempts = std::max<std::size_t>(1, opt_.inner_attempts);
+  attempts_.clear();
   for (std::size_t a = 0; a < attempts; ++a) {
     if (a > 0) r_.mapped.points = after_v4;
     v5(a);
     relax("v6", constrained_);
-    const std::vector<Point3> after_v6 =
-        opt_.side_check || opt_.global_untangle ? r_.mapped.points : std::vector<Point3>{};
+    Attempt at;
+    if (opt_.side_check || opt_.global_untangle) at.after_v6 = r_.mapped.points;
     correct("v7", true);
     std::size_t bad = left();
-    // v7 again from v6's output after `step` (a v6 of its own), keeping the
-    // run that leaves fewer; a v7 entry restores the other when it is no
-    // better.
-    const auto again = [&](const std::function<void()>& step, const std::string& without) {
-      std::vector<Point3> before = r_.mapped.points;
-      r_.mapped.points = after_v6;
-      step();
-      correct("v7", true);
-      const std::size_t with = left();
-      if (with < bad)
-        bad = with;
-      else
-        keep("v7", std::move(before), "kept: v7 " + without + " (" + std::to_string(bad) + " non-positive tets, " +
-                                          std::to_string(with) + " with it)");
-    };
     // When v7 leaves tets: the side check (mapping/volume/side_check.h).
     // Only then: v7's outcome from a better start is not always better (on
     // a hand-made chain defect of our brain, certified from the paper's v6,
     // 1-22 tets stayed with the check), while on a TetGen brain v6 had left
     // 1008 free vertices of the background inside putamen 51 and v7 189
     // tets around them (59 with the check).
-    if (bad > 0 && opt_.side_check) again([&] { side_check(); }, "from v6 without the side check");
-    // When v7 still leaves tets: the global untangling. Methods 1 and 2
-    // move one vertex (or one small region) at a time; on a 3-pyramid
-    // TetGen kidney they took v6's 3,863 non-positive tets to 176-259 and
-    // jammed there, while the untangling left 30, which v7 cleared
-    // (docs/volume_mapping.md).
-    if (bad > 0 && opt_.global_untangle) again([&] { untangle(); }, "without the global untangling");
+    if (bad > 0 && opt_.side_check) bad = again(at.after_v6, [&] { side_check(); }, "from v6 without the side check", bad);
     if (bad < best) {
       best = bad;
       best_attempt = a;
-      if (a + 1 < attempts && bad > 0) {
-        best_points = r_.mapped.points;
-        best_inner = inner_;
-        best_poses = r_.inner_targets;
-      }
     }
     if (bad == 0) return;
+    at.end = r_.mapped.points;
+    at.bad = bad;
+    at.inner = inner_;
+    at.poses = r_.inner_targets;
+    attempts_.push_back(std::move(at));
   }
   if (best_attempt + 1 == attempts) return;  // the last attempt is the best: nothing to restore
-  inner_ = best_inner;
-  r_.inner_targets = best_poses;
-  keep("v7", std::move(best_points),
+  const Attempt& b = attempts_[best_attempt];
+  inner_ = b.inner;
+  r_.inner_targets = b.poses;
+  keep("v7", b.end,
        "the best of " + std::to_string(attempts) + " attempts of v5-v7 kept: attempt " + std::to_string(best_attempt + 1));
+}
+
+// The global untangling, a last resort after the final corrections have
+// left tets (VsdmOptions::global_untangle): from each attempt's v6 output in
+// turn, the untangling (untangle()) and v7 again, keeping per attempt the
+// run that leaves fewer and stopping at the first that leaves none; then the
+// best attempt's v8 and final corrections. When that map leaves no fewer
+// tets than the one before it, that one is restored (a "v8" entry), with
+// its targets and Table 1. Only a map that fails without it reaches it, so
+// every map that certifies without it is the same bytes as without it.
+// Methods 1 and 2 move one vertex (or one small region) at a time; on a
+// 3-pyramid TetGen kidney they took v6's 3,863 non-positive tets to 176-259
+// and jammed there, while the untangling left 30, which v7 cleared
+// (docs/volume_mapping.md).
+void Pipeline::untangled_pass() {
+  const std::size_t before = untangled_from_ = left();
+  std::vector<Point3> map_before = r_.mapped.points;
+  const std::vector<EllipsoidTarget> inner_before = inner_;
+  const std::vector<EllipsoidPose> poses_before = r_.inner_targets;
+  const Table1 table_before = r_.table;
+  const std::size_t rounds_before = final_rounds_, left_before_final = before_final_;
+  std::size_t best = SIZE_MAX, best_attempt = 0, last = 0;
+  std::vector<Point3> best_points;
+  for (std::size_t a = 0; a < attempts_.size(); ++a) {
+    const Attempt& at = attempts_[a];
+    inner_ = at.inner;
+    r_.inner_targets = at.poses;
+    keep("v7", at.end,
+         "global untangling from attempt " + std::to_string(a + 1) + " of v5-v7 (its v7 output again, " +
+             std::to_string(at.bad) + " non-positive tets)");
+    const std::size_t bad = again(at.after_v6, [&] { untangle(); }, "without the global untangling", at.bad);
+    last = a;
+    if (bad < best) {
+      best = bad;
+      best_attempt = a;
+      if (bad > 0 && a + 1 < attempts_.size()) best_points = r_.mapped.points;
+    }
+    if (bad == 0) break;
+  }
+  if (best_attempt != last) {
+    inner_ = attempts_[best_attempt].inner;
+    r_.inner_targets = attempts_[best_attempt].poses;
+    keep("v7", std::move(best_points),
+         "the best of " + std::to_string(last + 1) + " untangled attempts of v5-v7 kept: attempt " +
+             std::to_string(best_attempt + 1));
+  }
+  preserve("v8", constrained_);
+  final_corrections();
+  untangled_left_ = left();
+  if (untangled_left_ < before) return;
+  inner_ = inner_before;
+  r_.inner_targets = poses_before;
+  r_.table = table_before;
+  final_rounds_ = rounds_before;
+  before_final_ = left_before_final;
+  keep("v8", std::move(map_before),
+       "kept: the map without the global untangling (" + std::to_string(before) + " non-positive tets, " +
+           std::to_string(untangled_left_) + " with it)");
 }
 
 // After v8, while tets are left (VsdmOptions::final_corrections): rounds of
@@ -815,6 +883,7 @@ VsdmResult Pipeline::run() {
   if (!spec_.inner.empty()) inner_steps();
   preserve("v8", constrained_);
   final_corrections();
+  if (left() > 0 && opt_.global_untangle && !attempts_.empty()) untangled_pass();
   r_.table.final_figures = r_.table.after_v8;
   if (opt_.quality_passes > 0 && r_.stages.back().census.all_positive()) {
     v9();
@@ -829,6 +898,12 @@ VsdmResult Pipeline::run() {
       r_.failure += " and " + std::to_string(final_rounds_) + (final_rounds_ == 1 ? " round" : " rounds") +
                     " of final corrections (" + std::to_string(before_final_) + " -> " +
                     std::to_string(c.zero + c.negative) + "; --final-corrections N allows more)";
+    if (untangled_left_ != SIZE_MAX)
+      r_.failure += "; then the global untangling from each attempt's v6 " +
+                    (untangled_left_ < untangled_from_
+                         ? "took them from " + std::to_string(untangled_from_) + " to " + std::to_string(untangled_left_)
+                         : "left " + std::to_string(untangled_left_) + " (" + std::to_string(untangled_from_) +
+                               " without it, the map kept)");
     // Tets left at a structure's sharp tips: the repair that can reach them
     // is prepare's, which blunts them by default (unless --keep-tips, or
     // where its rounds or budget stopped it). On brain_tetgen_q12 and _a2

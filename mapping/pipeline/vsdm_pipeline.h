@@ -103,11 +103,14 @@ struct VsdmOptions {
   /// free vertices on the wrong side of an IMS or of the OMS moved across it
   /// (mapping/volume/side_check.h), keeping the run that leaves fewer.
   bool side_check = true;
-  /// When v7 still leaves non-positive tets (after the side check, if it
-  /// ran): v7 again from v6's output after a global untangling of every
+  /// A last resort, when the final corrections still leave non-positive
+  /// tets: from each v5-v7 attempt's v6 output, a global untangling of every
   /// free vertex, each tet aiming at the model's shape
-  /// (untangle_free_vertices, mapping/volume/jam_breaker.h), keeping the
-  /// run that leaves fewer. Its work bound: this many units per tet.
+  /// (untangle_free_vertices, mapping/volume/jam_breaker.h), and v7 again
+  /// (per attempt the run that leaves fewer); then v8 and the final
+  /// corrections again, and the map that leaves fewer is kept. A map that
+  /// certifies without it never reaches it. Its work bound: this many
+  /// units per tet.
   bool global_untangle = true;
   std::size_t untangle_work_per_tet = 10'000;
   std::size_t preserving_sweeps = 12;  ///< v4 and v8 (most of the gain comes in the first ten)

@@ -165,7 +165,8 @@ JamBreakerReport break_jams(TetMesh& mesh, const MeshTopology& topo, const std::
 /// One line for a stage's notes: what the breaker did.
 std::string jam_note(const JamBreakerReport& r);
 
-// The global untangler of vsdm map's v6-v7 (issue 13): the same energy and
+// The global untangler of vsdm map's last resort (issue 13; from each v5-v7
+// attempt's v6 output when the final corrections leave tets): the same energy and
 // loop as the breaker's regions, over every free vertex of the mesh at
 // once, the constrained vertices fixed. Where the breaker starts from each
 // tet's own shape (a jam's neighbourhood is already good), this one aims

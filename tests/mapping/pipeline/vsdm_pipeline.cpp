@@ -346,34 +346,6 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
         end = i + 5;
       }
     }
-    // When tets are still left: the global untangling (a v6 of its own,
-    // from the first v6's positions, moving free vertices only and never
-    // raising v6's count) and v7 again, and when that leaves no fewer, a v7
-    // entry restoring the best so far.
-    if (left > 0) {
-      const std::size_t u = end + 1;
-      REQUIRE(names.size() > u + 1);
-      CHECK(names[u] == "v6");
-      CHECK(titles[u].rfind("global untangling", 0) == 0);
-      CHECK(bad[u] <= bad[i + 1]);
-      if (moves[u] == 0) CHECK(points[u] == points[i + 1]);  // not kept: v6's positions, bit for bit
-      else CHECK(bad[u] < bad[i + 1]);
-      std::size_t moved_oms = 0;
-      for (std::size_t v = 0; v < points[i + 1].size(); ++v)
-        moved_oms += model_topo.on_boundary(static_cast<std::int32_t>(v)) && points[i + 1][v] != points[u][v];
-      CHECK(moved_oms == 0);
-      CHECK(names[u + 1] == "v7");
-      const std::vector<Point3>& before = points[end];
-      end = u + 1;
-      if (bad[u + 1] >= left) {
-        REQUIRE(names.size() > u + 2);
-        CHECK(names[u + 2] == "v7");
-        CHECK(titles[u + 2].rfind("kept: v7 without the global untangling", 0) == 0);
-        CHECK(points[u + 2] == before);
-        end = u + 2;
-      }
-      left = std::min(left, bad[u + 1]);
-    }
     CHECK(bad[end] == left);
     ends.push_back(end);
     best = std::min(best, left);
@@ -392,46 +364,121 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   bool from_an_attempt = false;
   for (const std::size_t e : ends) from_an_attempt |= points[e] == points[i8 - 1] && bad[e] == best;
   CHECK(from_an_attempt);
-  // After v8, tets are left, so the final corrections run: per round v7
-  // from the last v8's output; when it lowers nothing, a "v8" entry
+  // After a v8 at `k` - 1 that leaves tets, the final corrections: per round
+  // v7 from the last v8's output; when it lowers nothing, a "v8" entry
   // holding that output again; then v8 in another order (not after the
   // last round's undone correction). The count never rises, and the map
-  // handed on is a v8 output.
-  REQUIRE(bad[i8] > 0);
-  std::size_t k = i8 + 1, rounds = 0, last_bad = bad[i8];
-  std::vector<Point3> last_v8 = points[i8];
-  while (k < names.size()) {
-    REQUIRE(names[k] == "v7");
-    CHECK(titles[k].find("again from v8's output") != std::string::npos);
-    CHECK(bad[k] <= last_bad);
-    ++rounds;
-    const bool undone = bad[k] >= last_bad;
-    ++k;
-    if (undone) {
+  // handed on is a v8 output. Returns the index past the last round.
+  std::size_t rounds = 0, last_bad = 0;
+  std::vector<Point3> last_v8;
+  const auto finals = [&](std::size_t k) {
+    rounds = 0;
+    last_bad = bad[k - 1];
+    last_v8 = points[k - 1];
+    while (k < names.size() && titles[k].find("again from v8's output") != std::string::npos) {
+      REQUIRE(names[k] == "v7");
+      CHECK(bad[k] <= last_bad);
+      ++rounds;
+      const bool undone = bad[k] >= last_bad;
+      ++k;
+      if (undone) {
+        REQUIRE(k < names.size());
+        CHECK(names[k] == "v8");
+        CHECK(titles[k].rfind("kept: v8's output", 0) == 0);
+        CHECK(points[k] == last_v8);
+        CHECK(bad[k] == last_bad);
+        ++k;
+        if (rounds == o.final_corrections) break;
+      }
       REQUIRE(k < names.size());
       CHECK(names[k] == "v8");
-      CHECK(titles[k].rfind("kept: v8's output", 0) == 0);
-      CHECK(points[k] == last_v8);
-      CHECK(bad[k] == last_bad);
+      CHECK(titles[k].find("again, after the correction of round " + std::to_string(rounds)) != std::string::npos);
+      CHECK(bad[k] <= bad[k - 1]);
+      last_bad = bad[k];
+      last_v8 = points[k];
       ++k;
-      if (rounds == o.final_corrections) break;
+      if (last_bad == 0) break;
     }
+    return k;
+  };
+  REQUIRE(bad[i8] > 0);
+  std::size_t k = finals(i8 + 1);
+  CHECK(rounds == o.final_corrections);  // the gap's tets cannot all go: every round runs
+  const std::size_t first_left = last_bad;
+  const std::vector<Point3> first_map = last_v8;
+  // Then, as tets are left, the global untangling from each attempt in
+  // turn: a v7 entry holding the attempt's end state again, the untangling
+  // (a v6 of its own, from that attempt's v6 positions, moving free
+  // vertices only and never raising v6's count) and v7 again, and when that
+  // leaves no fewer, a v7 entry restoring the attempt's end state.
+  std::size_t untangled_best = SIZE_MAX;
+  std::vector<std::size_t> untangled_ends;
+  for (std::size_t a = 0; a < v5.size() && k < names.size() && names[k] == "v7" &&
+                          titles[k].rfind("global untangling from attempt", 0) == 0;
+       ++a) {
+    CHECK(titles[k].rfind("global untangling from attempt " + std::to_string(a + 1) + " ", 0) == 0);
+    CHECK(points[k] == points[ends[a]]);
+    CHECK(bad[k] == bad[ends[a]]);
+    const std::size_t u = k + 1, v6 = v5[a] + 1;
+    REQUIRE(names.size() > u + 1);
+    CHECK(names[u] == "v6");
+    CHECK(titles[u].rfind("global untangling", 0) == 0);
+    CHECK(bad[u] <= bad[v6]);
+    if (moves[u] == 0) CHECK(points[u] == points[v6]);  // not kept: v6's positions, bit for bit
+    else CHECK(bad[u] < bad[v6]);
+    std::size_t moved_oms = 0;
+    for (std::size_t v = 0; v < points[v6].size(); ++v)
+      moved_oms += model_topo.on_boundary(static_cast<std::int32_t>(v)) && points[v6][v] != points[u][v];
+    CHECK(moved_oms == 0);
+    CHECK(names[u + 1] == "v7");
+    std::size_t end = u + 1, left = bad[u + 1];
+    if (bad[u + 1] >= bad[ends[a]]) {
+      REQUIRE(names.size() > u + 2);
+      CHECK(names[u + 2] == "v7");
+      CHECK(titles[u + 2].rfind("kept: v7 without the global untangling", 0) == 0);
+      CHECK(points[u + 2] == points[ends[a]]);
+      end = u + 2;
+      left = bad[ends[a]];
+    }
+    untangled_ends.push_back(end);
+    untangled_best = std::min(untangled_best, left);
+    k = end + 1;
+    if (left == 0) break;
+  }
+  REQUIRE(!untangled_ends.empty());  // tets were left, so the untangling ran
+  CHECK((untangled_ends.size() == ends.size() || bad[untangled_ends.back()] == 0));
+  // Then v8 from the best of them (a v7 entry holding it when it was not
+  // the last), the final corrections again, and the map that leaves fewer.
+  REQUIRE(k < names.size());
+  if (names[k] == "v7") {
+    CHECK(titles[k].find("untangled attempts of v5-v7 kept") != std::string::npos);
+    ++k;
+  }
+  REQUIRE(k < names.size());
+  CHECK(names[k] == "v8");
+  CHECK(bad[k - 1] == untangled_best);
+  bool from_untangled = false;
+  for (const std::size_t e : untangled_ends) from_untangled |= points[e] == points[k - 1] && bad[e] == untangled_best;
+  CHECK(from_untangled);
+  const std::size_t j8 = k;
+  k = finals(k + 1);
+  const bool untangled_kept = last_bad < first_left;
+  const std::size_t second_left = last_bad, second_from = bad[j8];
+  if (!untangled_kept) {
     REQUIRE(k < names.size());
     CHECK(names[k] == "v8");
-    CHECK(titles[k].find("again, after the correction of round " + std::to_string(rounds)) != std::string::npos);
-    CHECK(bad[k] <= bad[k - 1]);
-    last_bad = bad[k];
-    last_v8 = points[k];
+    CHECK(titles[k].rfind("kept: the map without the global untangling", 0) == 0);
+    CHECK(points[k] == first_map);
+    CHECK(bad[k] == first_left);
     ++k;
-    if (last_bad == 0) break;
+    last_bad = first_left;
   }
   CHECK(k == names.size());
-  CHECK(rounds == o.final_corrections);  // the gap's tets cannot all go: every round runs
   CHECK(names.back() == "v8");
   CHECK(r.table.inverted == last_bad);
   CHECK(r.mapped.points == points.back());
-  // Table 1: "before v8" is the state the first v8 started from (after v7),
-  // "after v8" the last v8's, whatever the rounds between. The figures are
+  // Table 1: "before v8" is the state the kept map's first v8 started from
+  // (after v7), "after v8" its last v8's, whatever the rounds between. The figures are
   // shares of tets and of the total volume, so the alignment's similarity
   // does not change them; one tet's share of slack for rounding at the
   // thresholds.
@@ -441,7 +488,7 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
     return vsdm::volume_distortion(model, m);
   };
   const double one_tet = 100.0 / static_cast<double>(model.tets.size());
-  const vsdm::VolumeDistortion after_v7 = figures(points[i8 - 1]), last = figures(points.back());
+  const vsdm::VolumeDistortion after_v7 = figures(points[(untangled_kept ? j8 : i8) - 1]), last = figures(points.back());
   CHECK(std::abs(r.table.before_v8.r_angle - after_v7.r_angle) <= one_tet);
   CHECK(std::abs(r.table.before_v8.r_vol - after_v7.r_vol) <= one_tet);
   CHECK(std::abs(r.table.after_v8.r_angle - last.r_angle) <= one_tet);
@@ -451,14 +498,21 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   CHECK(r.chords.four_ims_outside[0] >= 24);
   CHECK(r.failure.find("vsdm prepare removes them") != std::string::npos);
   CHECK(r.failure.find("and " + std::to_string(o.final_corrections) + " rounds of final corrections (" +
-                       std::to_string(bad[i8]) + " -> " + std::to_string(last_bad) + ";") != std::string::npos);
+                       std::to_string(untangled_kept ? second_from : bad[i8]) + " -> " + std::to_string(last_bad) +
+                       ";") != std::string::npos);
+  CHECK(r.failure.find(untangled_kept ? "; then the global untangling from each attempt's v6 took them from " +
+                                            std::to_string(first_left) + " to " + std::to_string(second_left)
+                                      : "; then the global untangling from each attempt's v6 left " +
+                                            std::to_string(second_left) + " (" + std::to_string(first_left) +
+                                            " without it, the map kept)") != std::string::npos);
   bool noted = false;
   for (const std::string& n : r.stages.front().notes) noted |= n.find("vsdm prepare removes both") != std::string::npos;
   CHECK(noted);
-  // One attempt: one v5. No final corrections: nothing after v8.
+  // One attempt: one v5. No final corrections and no untangling: nothing after v8.
   VsdmOptions one = quick_options();
   one.inner_attempts = 1;
   one.final_corrections = 0;
+  one.global_untangle = false;
   std::size_t n5 = 0;
   std::vector<std::string> after_v8;
   one.on_stage = [&](const VsdmStage& st, const TetMesh&) {
