@@ -884,6 +884,7 @@ VsdmResult Pipeline::run() {
   preserve("v8", constrained_);
   final_corrections();
   if (left() > 0 && opt_.global_untangle && !attempts_.empty()) untangled_pass();
+  std::vector<Attempt>().swap(attempts_);  // their points are not needed past here
   r_.table.final_figures = r_.table.after_v8;
   if (opt_.quality_passes > 0 && r_.stages.back().census.all_positive()) {
     v9();
