@@ -371,6 +371,16 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   // handed on is a v8 output. Returns the index past the last round.
   std::size_t rounds = 0, last_bad = 0;
   std::vector<Point3> last_v8;
+  // A stage entry at `k` that puts an earlier state back: its name, the
+  // start of its title, the positions and the count.
+  const auto restores = [&](std::size_t k, const std::string& name, const std::string& title,
+                            const std::vector<Point3>& p, std::size_t count) {
+    REQUIRE(k < names.size());
+    CHECK(names[k] == name);
+    CHECK(titles[k].rfind(title, 0) == 0);
+    CHECK(points[k] == p);
+    CHECK(bad[k] == count);
+  };
   const auto finals = [&](std::size_t k) {
     rounds = 0;
     last_bad = bad[k - 1];
@@ -382,11 +392,7 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
       const bool undone = bad[k] >= last_bad;
       ++k;
       if (undone) {
-        REQUIRE(k < names.size());
-        CHECK(names[k] == "v8");
-        CHECK(titles[k].rfind("kept: v8's output", 0) == 0);
-        CHECK(points[k] == last_v8);
-        CHECK(bad[k] == last_bad);
+        restores(k, "v8", "kept: v8's output", last_v8, last_bad);
         ++k;
         if (rounds == o.final_corrections) break;
       }
@@ -416,9 +422,7 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   for (std::size_t a = 0; a < v5.size() && k < names.size() && names[k] == "v7" &&
                           titles[k].rfind("global untangling from attempt", 0) == 0;
        ++a) {
-    CHECK(titles[k].rfind("global untangling from attempt " + std::to_string(a + 1) + " ", 0) == 0);
-    CHECK(points[k] == points[ends[a]]);
-    CHECK(bad[k] == bad[ends[a]]);
+    restores(k, "v7", "global untangling from attempt " + std::to_string(a + 1) + " ", points[ends[a]], bad[ends[a]]);
     const std::size_t u = k + 1, v6 = v5[a] + 1;
     REQUIRE(names.size() > u + 1);
     CHECK(names[u] == "v6");
@@ -433,10 +437,7 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
     CHECK(names[u + 1] == "v7");
     std::size_t end = u + 1, left = bad[u + 1];
     if (bad[u + 1] >= bad[ends[a]]) {
-      REQUIRE(names.size() > u + 2);
-      CHECK(names[u + 2] == "v7");
-      CHECK(titles[u + 2].rfind("kept: v7 without the global untangling", 0) == 0);
-      CHECK(points[u + 2] == points[ends[a]]);
+      restores(u + 2, "v7", "kept: v7 without the global untangling", points[ends[a]], bad[ends[a]]);
       end = u + 2;
       left = bad[ends[a]];
     }
@@ -465,11 +466,7 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   const bool untangled_kept = last_bad < first_left;
   const std::size_t second_left = last_bad, second_from = bad[j8];
   if (!untangled_kept) {
-    REQUIRE(k < names.size());
-    CHECK(names[k] == "v8");
-    CHECK(titles[k].rfind("kept: the map without the global untangling", 0) == 0);
-    CHECK(points[k] == first_map);
-    CHECK(bad[k] == first_left);
+    restores(k, "v8", "kept: the map without the global untangling", first_map, first_left);
     ++k;
     last_bad = first_left;
   }
@@ -539,4 +536,72 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
     CHECK(seq[k + 1] == "v6");
     CHECK(seq[k + 2] == "v7");
   }
+}
+
+TEST_CASE("the global untangling is a last resort after the final corrections, and its map is kept when it leaves fewer",
+          "[vsdm_pipeline]") {
+  // The C-shaped structure of the test above, one attempt and no final
+  // rounds, with a starved correction (20,000 units, no growth, no retry):
+  // v7 leaves tets from v6's output, and leaves fewer from the untangled
+  // one, so the last resort's map is kept. With the default budgets it
+  // leaves as many (the test above).
+  const TetMesh model = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
+  const VolumeTargetSpec spec = unit_ball({{12}});
+  VsdmOptions o = quick_options();
+  o.inner_attempts = 1;
+  o.final_corrections = 0;
+  o.side_check = false;
+  o.correction_budget.work = 20'000;
+  o.correction_work_per_tet = 0;
+  o.correction_retry_max_left = 0;
+  std::vector<std::string> names, titles;
+  std::vector<std::size_t> bad;
+  std::vector<std::vector<Point3>> points;
+  o.on_stage = [&](const VsdmStage& st, const TetMesh& m) {
+    names.push_back(st.name);
+    titles.push_back(st.title);
+    bad.push_back(st.census.zero + st.census.negative);
+    points.push_back(m.points);
+  };
+  const VsdmResult r = run_vsdm(model, spec, o);
+  const std::size_t i8 = static_cast<std::size_t>(std::find(names.begin(), names.end(), "v8") - names.begin());
+  REQUIRE(i8 + 4 < names.size());
+  REQUIRE(bad[i8] > 0);
+  // v7's output again, the untangling from v6's, v7, then v8.
+  CHECK(names[i8 + 1] == "v7");
+  CHECK(titles[i8 + 1].rfind("global untangling from attempt 1 ", 0) == 0);
+  CHECK(points[i8 + 1] == points[i8 - 1]);
+  CHECK(names[i8 + 2] == "v6");
+  CHECK(titles[i8 + 2].rfind("global untangling", 0) == 0);
+  CHECK(names[i8 + 3] == "v7");
+  REQUIRE(bad[i8 + 3] < bad[i8 - 1]);  // the untangled start is better here, or this test tests nothing
+  CHECK(names[i8 + 4] == "v8");
+  CHECK(i8 + 5 == names.size());  // kept: no entry restores the first map
+  REQUIRE(bad.back() < bad[i8]);
+  CHECK(r.table.inverted == bad.back());
+  CHECK(r.mapped.points == points.back());
+  CHECK(r.failure.find("then the global untangling from each attempt's v6 took them from " + std::to_string(bad[i8]) +
+                       " to " + std::to_string(bad.back())) != std::string::npos);
+  // Table 1 is the kept map's: "before v8" from the state its v8 started
+  // from, "after v8" from its output (one tet's share of slack).
+  const auto figures = [&](const std::vector<Point3>& p) {
+    TetMesh m = model;
+    m.points = p;
+    return vsdm::volume_distortion(model, m);
+  };
+  const double one_tet = 100.0 / static_cast<double>(model.tets.size());
+  const vsdm::VolumeDistortion start = figures(points[i8 + 3]), last = figures(points.back());
+  CHECK(std::abs(r.table.before_v8.r_angle - start.r_angle) <= one_tet);
+  CHECK(std::abs(r.table.before_v8.r_vol - start.r_vol) <= one_tet);
+  CHECK(std::abs(r.table.after_v8.r_angle - last.r_angle) <= one_tet);
+  CHECK(std::abs(r.table.after_v8.r_vol - last.r_vol) <= one_tet);
+  // Without it (--no-untangle) the map is the first v8's output, bit for
+  // bit: the steps before the last resort do not depend on it.
+  VsdmOptions off = o;
+  off.global_untangle = false;
+  off.on_stage = nullptr;
+  const VsdmResult without = run_vsdm(model, spec, off);
+  CHECK(without.mapped.points == points[i8]);
+  CHECK(without.table.inverted == bad[i8]);
+  CHECK(without.failure.find("global untangling") == std::string::npos);
 }
