@@ -903,8 +903,8 @@ VsdmResult Pipeline::run() {
       r_.failure += "; then the global untangling from each attempt's v6 " +
                     (untangled_left_ < untangled_from_
                          ? "took them from " + std::to_string(untangled_from_) + " to " + std::to_string(untangled_left_)
-                         : "left " + std::to_string(untangled_left_) + " (" + std::to_string(untangled_from_) +
-                               " without it, the map kept)");
+                         : "left " + std::to_string(untangled_left_) + ", no fewer than the " +
+                               std::to_string(untangled_from_) + " without it, so the map without it is kept");
     // Tets left at a structure's sharp tips: the repair that can reach them
     // is prepare's, which blunts them by default (unless --keep-tips, or
     // where its rounds or budget stopped it). On brain_tetgen_q12 and _a2

@@ -500,8 +500,9 @@ TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the 
   CHECK(r.failure.find(untangled_kept ? "; then the global untangling from each attempt's v6 took them from " +
                                             std::to_string(first_left) + " to " + std::to_string(second_left)
                                       : "; then the global untangling from each attempt's v6 left " +
-                                            std::to_string(second_left) + " (" + std::to_string(first_left) +
-                                            " without it, the map kept)") != std::string::npos);
+                                            std::to_string(second_left) + ", no fewer than the " +
+                                            std::to_string(first_left) + " without it, so the map without it is kept") !=
+                   std::string::npos);
   bool noted = false;
   for (const std::string& n : r.stages.front().notes) noted |= n.find("vsdm prepare removes both") != std::string::npos;
   CHECK(noted);
