@@ -64,6 +64,31 @@ VsdmOptions quick_options() {
   return o;
 }
 
+// The C-shaped structure: tets in its gap have four IMS vertices, so v7
+// cannot repair them all.
+TetMesh c_shaped_model() {
+  return block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
+}
+
+// What each stage of a run left: its name, title, count, moves and
+// positions (and that the stage's census is the census of what it left).
+struct StageLog {
+  std::vector<std::string> names, titles;
+  std::vector<std::size_t> bad, moves;
+  std::vector<std::vector<Point3>> points;
+  void attach(VsdmOptions& o) {
+    o.on_stage = [this](const VsdmStage& st, const TetMesh& m) {
+      names.push_back(st.name);
+      titles.push_back(st.title);
+      bad.push_back(st.census.zero + st.census.negative);
+      moves.push_back(st.moves);
+      points.push_back(m.points);
+      const vsdm::Census c = vsdm::exact_census(m);
+      CHECK(c.zero + c.negative == bad.back());
+    };
+  }
+};
+
 }  // namespace
 
 TEST_CASE("vsdm pipeline keeps each step's contract on a cube with two structures", "[vsdm_pipeline]") {
@@ -279,7 +304,7 @@ TEST_CASE("outside tets with four vertices on a structure's surface are counted"
   const TetMesh convex = block_model(6, {{2, 3, 2, 3, 2, 3, 12}});
   CHECK(vsdm::find_chords(convex, MeshTopology::build(convex), {{12}}).four_ims_outside == std::vector<std::size_t>{0});
   CHECK(direct(convex) == 0);
-  const TetMesh c = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
+  const TetMesh c = c_shaped_model();
   const std::vector<std::size_t> n = vsdm::find_chords(c, MeshTopology::build(c), {{12}}).four_ims_outside;
   CHECK(n[0] >= 24);  // at least the 6 tets of each of the 4 gap cells
   CHECK(n[0] == direct(c));
@@ -287,25 +312,14 @@ TEST_CASE("outside tets with four vertices on a structure's surface are counted"
 
 TEST_CASE("v5-v7 are attempted again while v7 leaves non-positive tets, and the best attempt is kept",
           "[vsdm_pipeline]") {
-  // The C-shaped structure: tets in its gap have four IMS vertices, so v7
-  // cannot repair them all and every attempt runs.
-  const TetMesh model = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
+  // The C-shaped structure: v7 cannot repair it, so every attempt runs.
+  const TetMesh model = c_shaped_model();
   const VolumeTargetSpec spec = unit_ball({{12}});
   VsdmOptions o = quick_options();
   o.inner_attempts = 3;
-  std::vector<std::string> names, titles;
-  std::vector<std::size_t> bad, moves;
-  std::vector<std::vector<Point3>> points;
-  o.on_stage = [&](const VsdmStage& st, const TetMesh& m) {
-    names.push_back(st.name);
-    titles.push_back(st.title);
-    bad.push_back(st.census.zero + st.census.negative);
-    moves.push_back(st.moves);
-    points.push_back(m.points);
-    // The census of the stage is the census of what it left.
-    const vsdm::Census c = vsdm::exact_census(m);
-    CHECK(c.zero + c.negative == bad.back());
-  };
+  StageLog log;
+  log.attach(o);
+  const auto& [names, titles, bad, moves, points] = log;
   const VsdmResult r = run_vsdm(model, spec, o);
   std::vector<std::size_t> v5;
   for (std::size_t i = 0; i < names.size(); ++i)
@@ -546,7 +560,7 @@ TEST_CASE("the global untangling is a last resort after the final corrections, a
   // v7 leaves tets from v6's output, and leaves fewer from the untangled
   // one, so the last resort's map is kept. With the default budgets it
   // leaves as many (the test above).
-  const TetMesh model = block_model(6, {{1, 1, 2, 3, 2, 4, 12}, {3, 3, 2, 3, 2, 4, 12}, {2, 2, 2, 3, 4, 4, 12}});
+  const TetMesh model = c_shaped_model();
   const VolumeTargetSpec spec = unit_ball({{12}});
   VsdmOptions o = quick_options();
   o.inner_attempts = 1;
@@ -555,15 +569,9 @@ TEST_CASE("the global untangling is a last resort after the final corrections, a
   o.correction_budget.work = 20'000;
   o.correction_work_per_tet = 0;
   o.correction_retry_max_left = 0;
-  std::vector<std::string> names, titles;
-  std::vector<std::size_t> bad;
-  std::vector<std::vector<Point3>> points;
-  o.on_stage = [&](const VsdmStage& st, const TetMesh& m) {
-    names.push_back(st.name);
-    titles.push_back(st.title);
-    bad.push_back(st.census.zero + st.census.negative);
-    points.push_back(m.points);
-  };
+  StageLog log;
+  log.attach(o);
+  const auto& [names, titles, bad, moves, points] = log;
   const VsdmResult r = run_vsdm(model, spec, o);
   const std::size_t i8 = static_cast<std::size_t>(std::find(names.begin(), names.end(), "v8") - names.begin());
   REQUIRE(i8 + 4 < names.size());
