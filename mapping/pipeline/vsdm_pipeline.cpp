@@ -685,6 +685,7 @@ void Pipeline::inner_steps() {
       best_attempt = a;
     }
     if (bad == 0) return;
+    if (!opt_.global_untangle) at.after_v6 = {};  // only the last resort reads it after the attempt
     at.end = r_.mapped.points;
     at.bad = bad;
     at.inner = inner_;
